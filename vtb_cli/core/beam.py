@@ -1,0 +1,99 @@
+"""Euler-Bernoulli beam element with axial DOFs (2 nodes, 3 DOF per node: u, v, theta).
+
+Glossary
+--------
+L      element length [m]
+EA     axial rigidity [N]
+EI     bending rigidity [N m^2]
+m      mass per unit length [kg/m]
+k, c   distributed foundation stiffness [N/m^2] and damping [N s/m^2]
+v      vertical displacement, positive down [m];  theta = dv/dx [rad]
+
+Local DOF order: (u1, v1, theta1, u2, v2, theta2).
+
+References
+----------
+Seed paper, eqs 6-8 (shape functions, with the errata of MODEL.md section 1), eq. 21 (integral of
+N^T N) and eq. 22 (stiffness, with -EA/L off the diagonal).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+AXIAL = np.array([0, 3])
+BENDING = np.array([1, 2, 4, 5])
+
+
+def hermite(s: np.ndarray, L: np.ndarray) -> np.ndarray:
+    """Cubic Hermite shape functions for (v1, theta1, v2, theta2).
+
+    Parameters
+    ----------
+    s : ndarray
+        Local coordinate xi / L in [0, 1].
+    L : ndarray
+        Element length [m], broadcast against ``s``.
+
+    Returns
+    -------
+    ndarray, shape s.shape + (4,)
+        N such that v(xi) = N @ (v1, theta1, v2, theta2)  (paper eq. 8, corrected).
+    """
+    s = np.asarray(s, dtype=float)
+    L = np.broadcast_to(np.asarray(L, dtype=float), s.shape)
+    s2, s3 = s * s, s * s * s
+    return np.stack(
+        [1 - 3 * s2 + 2 * s3, L * (s - 2 * s2 + s3), 3 * s2 - 2 * s3, L * (-s2 + s3)], axis=-1
+    )
+
+
+def _broadcast(*args: np.ndarray) -> list[np.ndarray]:
+    return [np.asarray(a, dtype=float) for a in np.broadcast_arrays(*args)]
+
+
+def stiffness(EA: np.ndarray, EI: np.ndarray, L: np.ndarray) -> np.ndarray:
+    """Element stiffness matrices (paper eq. 22, corrected sign of the axial coupling).
+
+    Returns ndarray, shape (n_el, 6, 6) [N/m, N, N m].
+    """
+    EA, EI, L = _broadcast(EA, EI, L)
+    K = np.zeros(EA.shape + (6, 6))
+    a = EA / L
+    K[..., 0, 0] = K[..., 3, 3] = a
+    K[..., 0, 3] = K[..., 3, 0] = -a
+    b = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], float)
+    powers = np.array([[3, 2, 3, 2], [2, 1, 2, 1], [3, 2, 3, 2], [2, 1, 2, 1]])
+    # entries are b * EI / L^p, with the L's of the rotational DOFs folded in
+    Lp = L[..., None, None] ** powers
+    K[..., BENDING[:, None], BENDING[None, :]] = b * EI[..., None, None] / Lp
+    return K
+
+
+def nn_integral(L: np.ndarray, axial: np.ndarray, vertical: np.ndarray) -> np.ndarray:
+    """``axial * int N_u^T N_u dx + vertical * int N_v^T N_v dx`` over the element (eq. 21).
+
+    With ``axial = vertical = m`` this is the consistent mass matrix; with the foundation
+    stiffness (damping) per unit length it is the Winkler matrix of eqs 19-20.
+
+    Returns ndarray, shape (n_el, 6, 6).
+    """
+    L, axial, vertical = _broadcast(L, axial, vertical)
+    out = np.zeros(L.shape + (6, 6))
+    f = L / 420.0
+    ax = axial * f
+    out[..., 0, 0] = out[..., 3, 3] = 140 * ax
+    out[..., 0, 3] = out[..., 3, 0] = 70 * ax
+    Lm = L[..., None, None]
+    b = np.array(
+        [
+            [156, 22, 54, -13],
+            [22, 4, 13, -3],
+            [54, 13, 156, -22],
+            [-13, -3, -22, 4],
+        ],
+        float,
+    )
+    powers = np.array([[0, 1, 0, 1], [1, 2, 1, 2], [0, 1, 0, 1], [1, 2, 1, 2]])
+    out[..., BENDING[:, None], BENDING[None, :]] = (vertical * f)[..., None, None] * b * Lm**powers
+    return out

@@ -1,0 +1,328 @@
+"""Assembly of the track-bridge finite element models (MODEL.md section 2).
+
+Glossary
+--------
+x          node coordinates of a beam line [m]
+EA, EI, m  per-element axial rigidity [N], bending rigidity [N m^2], mass per length [kg/m]
+k_v, k_h   ballast stiffness per unit length, vertical / horizontal (axial) [N/m^2]
+c_v, c_h   ballast damping per unit length [N s/m^2]
+m_bl       ballast mass per unit length [kg/m]
+K, M, C    global stiffness [N/m], mass [kg], damping [N s/m] on the free DOFs
+
+Two formulations:
+
+* ``winkler`` (paper eqs 24-26 taken literally): rail and bridge summed on ONE set of nodes, a
+  composite beam on a Winkler foundation to the ground, simply supported;
+  C = a0_B M_B + a1_B (K_B + K_BL) + a0_R M_R + a1_R (K_R + K_BL) + C_BL.
+* ``two_layer`` (Lei, ch. 6): separate rail and bridge lines coupled by the ballast,
+  K = [[K_R + K_BL, -K_BL], [-K_BL, K_B + K_BL]]; the rail pinned at the bridge ends or extended
+  onto ballast on rigid ground.
+
+Each component's Rayleigh pair is fitted to its OWN first two vertical bending frequencies
+(component alone, its own supports, no ballast).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import beam
+from .rayleigh import Rayleigh, lowest_frequencies, rayleigh
+
+DOF_PER_NODE = 3
+U, V, THETA = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class BeamSection:
+    """A beam line: node coordinates and per-element properties."""
+
+    x: np.ndarray  # (n_nodes,) [m]
+    EA: np.ndarray  # (n_el,) [N]
+    EI: np.ndarray  # (n_el,) [N m^2]
+    m: np.ndarray  # (n_el,) [kg/m]
+    xi: float  # Rayleigh damping ratio [-]
+
+    @property
+    def lengths(self) -> np.ndarray:
+        return np.diff(self.x)
+
+
+@dataclass(frozen=True)
+class RailSection:
+    """All rails of the track taken together (already multiplied by the number of rails)."""
+
+    EA: float  # [N]
+    EI: float  # [N m^2]
+    m: float  # [kg/m]
+    xi: float  # [-]
+
+
+@dataclass(frozen=True)
+class Ballast:
+    """Distributed ballast (per unit length of track)."""
+
+    k_v: float = 0.0  # [N/m^2]
+    k_h: float = 0.0  # [N/m^2]
+    c_v: float = 0.0  # [N s/m^2]
+    c_h: float = 0.0  # [N s/m^2]
+    m: float = 0.0  # [kg/m]
+
+
+@dataclass(frozen=True)
+class Line:
+    """A beam line of the assembled model: its nodes and its first global DOF."""
+
+    name: str
+    x: np.ndarray
+    offset: int
+
+    @property
+    def n_nodes(self) -> int:
+        return self.x.size
+
+    def dof(self, node: np.ndarray | int, kind: int) -> np.ndarray:
+        return self.offset + DOF_PER_NODE * np.asarray(node) + kind
+
+
+@dataclass(frozen=True)
+class Structure:
+    """Assembled linear structure on its free DOFs: M a + C v + K u = f."""
+
+    K: sp.csr_matrix
+    M: sp.csr_matrix
+    C: sp.csr_matrix
+    free: np.ndarray  # (n_free,) full DOF index of each free DOF
+    n_full: int
+    lines: dict[str, Line]
+    load_line: str  # where the wheel loads act
+    formulation: str
+    rayleigh: dict[str, Rayleigh] = field(default_factory=dict)
+
+    @property
+    def n_dof(self) -> int:
+        return self.free.size
+
+    def full_to_free(self) -> np.ndarray:
+        m = -np.ones(self.n_full, dtype=np.int64)
+        m[self.free] = np.arange(self.free.size)
+        return m
+
+    def interpolation(self, line: str, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Free-DOF indices and Hermite weights giving v at points ``x`` of ``line``.
+
+        Returns
+        -------
+        idx : ndarray of int, shape x.shape + (4,)
+            Free DOF index, -1 where the DOF is constrained (its weight is then irrelevant).
+        N : ndarray, shape x.shape + (4,)
+            Weights: v(x) = sum(N * u[idx]).
+        """
+        ln = self.lines[line]
+        x = np.asarray(x, dtype=float)
+        e = np.clip(np.searchsorted(ln.x, x, side="right") - 1, 0, ln.n_nodes - 2)
+        Le = ln.x[e + 1] - ln.x[e]
+        N = beam.hermite((x - ln.x[e]) / Le, Le)
+        full = np.stack(
+            [ln.dof(e, V), ln.dof(e, THETA), ln.dof(e + 1, V), ln.dof(e + 1, THETA)], axis=-1
+        )
+        return self.full_to_free()[full], N
+
+    def output_matrix(self, line: str, x: np.ndarray) -> sp.csr_matrix:
+        """Sparse S, shape (n_points, n_dof): v(x_i) = (S u)_i."""
+        idx, N = self.interpolation(line, np.atleast_1d(x))
+        rows = np.repeat(np.arange(idx.shape[0]), 4)
+        keep = idx.ravel() >= 0
+        return sp.csr_matrix(
+            (N.ravel()[keep], (rows[keep], idx.ravel()[keep])), shape=(idx.shape[0], self.n_dof)
+        )
+
+    def extent(self, line: str) -> tuple[float, float]:
+        x = self.lines[line].x
+        return float(x[0]), float(x[-1])
+
+
+# ---------------------------------------------------------------------------------------------
+# assembly helpers
+
+
+def _assemble(x: np.ndarray, Ke: np.ndarray, n: int, offset: int = 0) -> sp.csr_matrix:
+    """Scatter element matrices (n_el, 6, 6) of a line with nodes ``x`` into an n x n matrix."""
+    n_el = x.size - 1
+    dofs = offset + DOF_PER_NODE * np.arange(n_el)[:, None] + np.arange(6)[None, :]
+    rows = np.broadcast_to(dofs[:, :, None], Ke.shape)
+    cols = np.broadcast_to(dofs[:, None, :], Ke.shape)
+    return sp.coo_matrix((Ke.ravel(), (rows.ravel(), cols.ravel())), shape=(n, n)).tocsr()
+
+
+def _coupling(x: np.ndarray, Ke: np.ndarray, n: int, off_a: int, off_b: int) -> sp.csr_matrix:
+    """Distributed spring between two coincident lines: [[Ke, -Ke], [-Ke, Ke]]."""
+    return (
+        _assemble(x, Ke, n, off_a)
+        + _assemble(x, Ke, n, off_b)
+        - _cross(x, Ke, n, off_a, off_b)
+        - _cross(x, Ke, n, off_b, off_a)
+    )
+
+
+def _cross(x: np.ndarray, Ke: np.ndarray, n: int, off_r: int, off_c: int) -> sp.csr_matrix:
+    n_el = x.size - 1
+    base = DOF_PER_NODE * np.arange(n_el)[:, None] + np.arange(6)[None, :]
+    rows = np.broadcast_to((off_r + base)[:, :, None], Ke.shape)
+    cols = np.broadcast_to((off_c + base)[:, None, :], Ke.shape)
+    return sp.coo_matrix((Ke.ravel(), (rows.ravel(), cols.ravel())), shape=(n, n)).tocsr()
+
+
+def _bending_frequencies(K: sp.csr_matrix, M: sp.csr_matrix, free: np.ndarray, n: int = 2):
+    """Lowest ``n`` vertical bending frequencies [rad/s] of one line (its v, theta DOFs)."""
+    bend = free[(free % DOF_PER_NODE) != U]
+    return lowest_frequencies(K[bend][:, bend], M[bend][:, bend], n)
+
+
+def _line_free(line: Line, pinned_nodes: list[int], axial_fixed_node: int) -> np.ndarray:
+    fixed = {int(line.dof(i, V)) for i in pinned_nodes} | {int(line.dof(axial_fixed_node, U))}
+    all_dofs = line.offset + np.arange(DOF_PER_NODE * line.n_nodes)
+    return np.array([d for d in all_dofs if d not in fixed], dtype=np.int64)
+
+
+def _component_rayleigh(name: str, x, EA, EI, m, xi) -> tuple[Rayleigh, sp.csr_matrix, sp.csr_matrix]:
+    """Bare component matrices on its own line and its Rayleigh pair (simply supported ends)."""
+    n = DOF_PER_NODE * x.size
+    L = np.diff(x)
+    K = _assemble(x, beam.stiffness(EA, EI, L), n)
+    M = _assemble(x, beam.nn_integral(L, m, m), n)
+    line = Line(name, x, 0)
+    free = _line_free(line, [0, x.size - 1], 0)
+    w = _bending_frequencies(K, M, free)
+    return rayleigh(xi, w[0], w[1]), K, M
+
+
+def _restrict(A: sp.csr_matrix, free: np.ndarray) -> sp.csr_matrix:
+    return sp.csr_matrix(A[free][:, free])
+
+
+# ---------------------------------------------------------------------------------------------
+# the two formulations
+
+
+def build_winkler(
+    bridge: BeamSection, rail: RailSection | None = None, ballast: Ballast | None = None
+) -> Structure:
+    """Composite rail + bridge beam on a Winkler foundation, simply supported (MODEL.md 2a)."""
+    x = bridge.x
+    L = bridge.lengths
+    n = DOF_PER_NODE * x.size
+    ballast = ballast or Ballast()
+    ray: dict[str, Rayleigh] = {}
+
+    rB, K_B, M_B = _component_rayleigh("bridge", x, bridge.EA, bridge.EI, bridge.m, bridge.xi)
+    ray["bridge"] = rB
+    K_BL = _assemble(x, beam.nn_integral(L, ballast.k_h, ballast.k_v), n)
+    C_BL = _assemble(x, beam.nn_integral(L, ballast.c_h, ballast.c_v), n)
+    M_BL = _assemble(x, beam.nn_integral(L, ballast.m, ballast.m), n)
+    M_B = M_B + M_BL  # eq. 16: the ballast mass belongs to the bridge component
+    K = K_B + K_BL
+    M = M_B
+    C = rB.a0 * M_B + rB.a1 * (K_B + K_BL) + C_BL
+    if rail is not None:
+        rR, K_R, M_R = _component_rayleigh("rail", x, rail.EA, rail.EI, rail.m, rail.xi)
+        ray["rail"] = rR
+        K = K + K_R
+        M = M + M_R
+        C = C + rR.a0 * M_R + rR.a1 * (K_R + K_BL)
+
+    line = Line("bridge", x, 0)
+    free = _line_free(line, [0, x.size - 1], 0)
+    return Structure(
+        K=_restrict(K, free), M=_restrict(M, free), C=_restrict(C, free), free=free, n_full=n,
+        lines={"bridge": line}, load_line="bridge", formulation="winkler", rayleigh=ray,
+    )
+
+
+def build_two_layer(
+    bridge: BeamSection,
+    rail: RailSection,
+    ballast: Ballast,
+    rail_ends: Literal["pinned", "extended"] = "pinned",
+    extension: float = 0.0,
+) -> Structure:
+    """Rail line on ballast on the bridge line (MODEL.md 2b).
+
+    With ``rail_ends="extended"`` the rail continues ``extension`` metres beyond each bridge end on
+    ballast over rigid ground, pinned at its far ends; the extension uses the bridge's first and
+    last element lengths.
+    """
+    xb = bridge.x
+    nB = xb.size
+    if rail_ends == "extended" and extension > 0:
+        h0, h1 = xb[1] - xb[0], xb[-1] - xb[-2]
+        n0 = max(1, int(np.ceil(extension / h0 - 1e-9)))
+        n1 = max(1, int(np.ceil(extension / h1 - 1e-9)))
+        left = xb[0] - extension + np.arange(n0) * (extension / n0)
+        right = xb[-1] + np.arange(1, n1 + 1) * (extension / n1)
+        xr = np.concatenate([left, xb, right])
+    else:
+        n0, n1 = 0, 0
+        xr = xb.copy()
+    nR = xr.size
+    n = DOF_PER_NODE * (nB + nR)
+    offR = DOF_PER_NODE * nB
+    ray: dict[str, Rayleigh] = {}
+
+    # bare components, placed in the global numbering
+    rB, _, _ = _component_rayleigh("bridge", xb, bridge.EA, bridge.EI, bridge.m, bridge.xi)
+    ones_r = np.ones(nR - 1)
+    rR, _, _ = _component_rayleigh(
+        "rail", xr, rail.EA * ones_r, rail.EI * ones_r, rail.m * ones_r, rail.xi
+    )
+    ray["bridge"], ray["rail"] = rB, rR
+    Lb, Lr = np.diff(xb), np.diff(xr)
+    K_B = _assemble(xb, beam.stiffness(bridge.EA, bridge.EI, Lb), n)
+    M_B = _assemble(xb, beam.nn_integral(Lb, bridge.m, bridge.m), n)
+    M_B = M_B + _assemble(xb, beam.nn_integral(Lb, ballast.m, ballast.m), n)
+    K_R = _assemble(xr, beam.stiffness(rail.EA, rail.EI, Lr), n, offR)
+    M_R = _assemble(xr, beam.nn_integral(Lr, rail.m, rail.m), n, offR)
+
+    # ballast: coupling over the bridge, to rigid ground over the extensions
+    on_bridge_offR = offR + DOF_PER_NODE * n0
+    kb = beam.nn_integral(Lb, ballast.k_h, ballast.k_v)
+    cb = beam.nn_integral(Lb, ballast.c_h, ballast.c_v)
+    K_BL = _coupling(xb, kb, n, 0, on_bridge_offR)
+    C_BL = _coupling(xb, cb, n, 0, on_bridge_offR)
+    for xs, off in ((xr[: n0 + 1], offR), (xr[nR - n1 - 1:], offR + DOF_PER_NODE * (nR - n1 - 1))):
+        if xs.size > 1:
+            Ls = np.diff(xs)
+            K_BL = K_BL + _assemble(xs, beam.nn_integral(Ls, ballast.k_h, ballast.k_v), n, off)
+            C_BL = C_BL + _assemble(xs, beam.nn_integral(Ls, ballast.c_h, ballast.c_v), n, off)
+
+    K = K_B + K_R + K_BL
+    M = M_B + M_R
+    C = rB.a0 * M_B + rB.a1 * K_B + rR.a0 * M_R + rR.a1 * K_R + C_BL
+
+    lb, lr = Line("bridge", xb, 0), Line("rail", xr, offR)
+    free = np.concatenate([_line_free(lb, [0, nB - 1], 0), _line_free(lr, [0, nR - 1], 0)])
+    return Structure(
+        K=_restrict(K, free), M=_restrict(M, free), C=_restrict(C, free), free=free, n_full=n,
+        lines={"bridge": lb, "rail": lr}, load_line="rail", formulation="two_layer",
+        rayleigh=ray,
+    )
+
+
+def mesh_segments(lengths: np.ndarray, element_size: float) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes of a line of consecutive segments, each cut into equal elements <= element_size.
+
+    Returns (x nodes, segment index of each element).
+    """
+    xs = [np.zeros(1)]
+    seg_of_el = []
+    x0 = 0.0
+    for i, Ls in enumerate(lengths):
+        ne = max(1, int(np.ceil(Ls / element_size - 1e-9)))
+        xs.append(x0 + Ls * np.arange(1, ne + 1) / ne)
+        seg_of_el.extend([i] * ne)
+        x0 += Ls
+    return np.concatenate(xs), np.asarray(seg_of_el)
