@@ -1,0 +1,58 @@
+# Figure 6, orange dashed curve with ballast: as paper.yaml without track irregularities.
+# Otherwise identical to configs/paper.yaml (Tables 1-7, 9-DOF vehicle at 50 km/h, 30 m bridge).
+#
+# The paper's reading (docs/model.md, MODEL.md section 5):
+#  - model.formulation: winkler  -- eqs 24-26 taken literally: rail + bridge as one composite beam
+#    on the ballast as a Winkler foundation. It is the only reading in which ballast stiffness
+#    reduces the mid-span deflection as the paper's Table 8 says.
+#  - vehicle.wheel_inertia: false -- the paper's results fit best without the unsprung-mass term
+#    -m_w w'' in the wheel forces (vtb's default is true, as physics demands).
+#  - one girder line carries the whole vehicle (both rails), elements 1-30 of Table 5.
+#  - the paper's magnitudes are these results divided by g = 9.81 (docs/model.md).
+name: paper-no-irregularity
+description: Seed paper, Figure 6 - ballast 6e4 kN/m2, no irregularities
+vehicle:
+  model: nine_dof
+  car_body:    {mass: 44420, pitch_inertia: 1816726.269, roll_inertia: 57925.731}
+  front_bogie: {mass: 14000, pitch_inertia: 26469.468, roll_inertia: 11150.037}
+  rear_bogie:  {mass: 14000, pitch_inertia: 26469.468, roll_inertia: 11150.037}
+  wheel_mass: 750
+  primary:   {stiffness_kN_per_m: 1606.09, damping_kNs_per_m: 31.152}
+  secondary: {stiffness_kN_per_m: 429.51, damping_kNs_per_m: 17.089}
+  bogie_spacing: 15.0   # 2a
+  wheelbase: 3.0        # 2b
+  wheel_gauge: 1.6      # 2c
+  wheel_inertia: false  # the paper's reading, see above
+irregularity:
+  type: none
+bridge:                 # Table 5, elements 1-30
+  span: 30.0
+  supports: simply_supported
+  E_MPa: 25187
+  density: 2500
+  segments:
+    - {length: 3.0,  area: 2.822, inertia: 2.948}   # elements 1-3
+    - {length: 24.0, area: 1.911, inertia: 2.563}   # elements 4-27
+    - {length: 3.0,  area: 2.822, inertia: 2.948}   # elements 28-30
+  damping_ratio: 0.01   # 1 % with ballast
+rail:                   # Table 7; E and density not given by the paper: steel
+  area: 8.63e-3
+  inertia: 3.95e-5
+  E_GPa: 210
+  density: 7850
+  count: 2
+  damping_ratio: 0.005
+ballast:                # Table 6
+  vertical_stiffness_kN_per_m2: 6.0e+4
+  horizontal_stiffness_kN_per_m2: 6.0e+4
+  vertical_damping_kNs_per_m2: 50
+  horizontal_damping_kNs_per_m2: 50
+model:
+  formulation: winkler
+  element_size: 1.0
+analysis:
+  speed_kmh: 50
+  dt: 1.0e-3
+  tail: 0.5
+output:
+  points: [15.0]

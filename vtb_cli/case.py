@@ -1,0 +1,369 @@
+"""The case file: YAML -> a validated, typed, frozen :class:`Case` (SI units inside).
+
+Every key has a type, a unit, a default where one is sensible, and a description; the models
+below ARE the case-file reference (``vtb schema`` prints them as JSON Schema, docs/case-file.md
+lists them). Unknown keys are errors. A quantity may be given in SI under its name or in a named
+unit with a suffix (``speed_kmh``, ``stiffness_kN_per_m``; see :mod:`vtb_cli.units`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
+
+from .units import BY_UNIT, SUFFIXES, split_key
+
+
+def Q(default: Any = ..., *, unit: str, description: str, **kw: Any) -> Any:
+    """A physical quantity field: SI ``unit``, accepted unit suffixes in the schema."""
+    extra: dict[str, Any] = {"unit": unit}
+    if unit in BY_UNIT:
+        extra["unit_suffixes"] = list(BY_UNIT[unit])
+    return Field(default, description=f"{description} [{unit}]", json_schema_extra=extra, **kw)
+
+
+def _number(value: Any) -> float | None:
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int | float):
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return None
+    return None
+
+
+class Spec(BaseModel):
+    """Base of every case-file section: frozen, unknown keys rejected, finite numbers only."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              validate_default=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _convert_units(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        fields = cls.model_fields
+        out: dict[Any, Any] = {}
+        for key, value in data.items():
+            hit = split_key(key, fields) if isinstance(key, str) and key not in fields else None
+            if hit is None:
+                out[key] = value
+                continue
+            name, suffix = hit
+            factor, si = SUFFIXES[suffix]
+            unit = (fields[name].json_schema_extra or {}).get("unit")  # type: ignore[union-attr]
+            if unit != si:
+                raise PydanticCustomError(
+                    "unit_suffix",
+                    "'{name}' is in {unit}, the suffix _{suffix} converts to {si}",
+                    {"at": key, "name": name, "unit": unit, "suffix": suffix, "si": si},
+                )
+            if name in data or name in out:
+                raise PydanticCustomError(
+                    "unit_conflict", "give '{name}' or '{key}', not both",
+                    {"at": key, "name": name, "key": key},
+                )
+            number = _number(value)
+            if number is None or not math.isfinite(number):
+                raise PydanticCustomError(
+                    "unit_number", "expected a finite number, got {value}",
+                    {"at": key, "value": repr(value)},
+                )
+            out[name] = number * factor
+        return out
+
+
+PositiveLength = Annotated[float, Field(gt=0)]
+
+
+# ---------------------------------------------------------------------------------------------
+# vehicle
+
+
+class Body(Spec):
+    """A rigid body of the 9-DOF vehicle."""
+
+    mass: float = Q(unit="kg", description="Mass", gt=0)
+    pitch_inertia: float = Q(
+        unit="kg m^2", description="Pitch inertia, about the transverse axis (paper: I_X)", gt=0)
+    roll_inertia: float = Q(
+        unit="kg m^2", description="Roll inertia, about the longitudinal axis (paper: I_Y)", gt=0)
+
+
+class SuspensionSpec(Spec):
+    """One spring-damper of a suspension stage (per wheel for the primary, per car-body corner
+    for the secondary)."""
+
+    stiffness: float = Q(unit="N/m", description="Spring stiffness", ge=0)
+    damping: float = Q(0.0, unit="N s/m", description="Viscous damping", ge=0)
+
+
+class NineDof(Spec):
+    """The paper's 9-DOF rail car (Tables 1-3): car body, two bogies, four wheelsets."""
+
+    model: Literal["nine_dof"]
+    car_body: Body
+    front_bogie: Body
+    rear_bogie: Body
+    wheel_mass: float = Q(unit="kg", description="Mass of one wheel (half a wheelset)", gt=0)
+    primary: SuspensionSpec = Field(description="Primary suspension, per wheel (K_P, C_P)")
+    secondary: SuspensionSpec = Field(
+        description="Secondary suspension, per car-body corner (K_S, C_S)")
+    bogie_spacing: float = Q(unit="m", description="Distance between bogie centres, 2a", gt=0)
+    wheelbase: float = Q(unit="m", description="Distance between the axles of a bogie, 2b", gt=0)
+    wheel_gauge: float = Q(
+        unit="m", description="Lateral distance between the wheels of an axle, 2c", gt=0)
+    wheel_inertia: bool = Field(
+        True, description="Include the unsprung-mass term -m_w w'' in the contact force")
+
+    @model_validator(mode="after")
+    def _geometry(self) -> NineDof:
+        if self.wheelbase >= self.bogie_spacing:
+            raise PydanticCustomError(
+                "geometry", "wheelbase ({wb} m) must be smaller than bogie_spacing ({bs} m)",
+                {"at": "wheelbase", "wb": self.wheelbase, "bs": self.bogie_spacing})
+        return self
+
+    @property
+    def axle_distances(self) -> list[float]:
+        a, b = self.bogie_spacing, self.wheelbase
+        return [0.0, b, a, a + b]
+
+
+class Axle(Spec):
+    load: float = Q(unit="N", description="Axle load, down positive", gt=0)
+    distance: float = Q(unit="m", description="Distance behind the leading axle", ge=0)
+
+
+class MovingForce(Spec):
+    """Constant forces moving at the train speed (Eurocode-style load model, verification)."""
+
+    model: Literal["moving_force"]
+    axles: list[Axle] = Field(min_length=1, description="Axles, leading first")
+
+    @field_validator("axles")
+    @classmethod
+    def _increasing(cls, axles: list[Axle]) -> list[Axle]:
+        if axles[0].distance != 0:
+            raise PydanticCustomError("axles", "the first axle's distance must be 0, got {d}",
+                                      {"d": axles[0].distance})
+        for i in range(1, len(axles)):
+            if not axles[i].distance > axles[i - 1].distance:
+                raise PydanticCustomError(
+                    "axles", "axle distances must increase: axle {i} at {d} m is not behind "
+                    "axle {j} at {e} m",
+                    {"i": i, "d": axles[i].distance, "j": i - 1, "e": axles[i - 1].distance})
+        return axles
+
+    @property
+    def axle_distances(self) -> list[float]:
+        return [a.distance for a in self.axles]
+
+
+Vehicle = Annotated[NineDof | MovingForce, Field(discriminator="model")]
+
+
+# ---------------------------------------------------------------------------------------------
+# irregularity
+
+
+class NoIrregularity(Spec):
+    """Smooth rails."""
+
+    type: Literal["none"]
+
+
+class HarmonicIrregularity(Spec):
+    """r(x) = A sin(2 pi x / l_w + phase) on each rail (paper eqs 4-5, Table 4)."""
+
+    type: Literal["harmonic"]
+    amplitude_left: float = Q(unit="m", description="Amplitude on the left rail (paper A_RO)",
+                              ge=0)
+    amplitude_right: float = Q(unit="m", description="Amplitude on the right rail (paper A_RE)",
+                               ge=0)
+    wavelength: float = Q(unit="m", description="Wavelength l_W", gt=0)
+    phase_deg: float = Field(0.0, description="Phase of the sine at x = 0 [deg]")
+    positive: Literal["down", "up"] = Field(
+        "down", description="Direction in which a positive sine moves the rail")
+
+
+Irregularity = Annotated[NoIrregularity | HarmonicIrregularity, Field(discriminator="type")]
+
+
+# ---------------------------------------------------------------------------------------------
+# structure
+
+
+class Segment(Spec):
+    """A stretch of the girder with constant section (a row of the paper's Table 5)."""
+
+    length: float = Q(unit="m", description="Length", gt=0)
+    area: float = Q(unit="m^2", description="Cross-section area", gt=0)
+    inertia: float = Q(unit="m^4", description="Second moment of area (vertical bending)", gt=0)
+    E: float | None = Q(None, unit="Pa", description="Young's modulus (default: bridge.E)", gt=0)
+    density: float | None = Q(None, unit="kg/m^3", description="Density (default: bridge.density)",
+                              gt=0)
+
+
+class Bridge(Spec):
+    """The girder line carrying the track (paper Table 5)."""
+
+    span: float = Q(unit="m", description="Span between the supports", gt=0)
+    supports: Literal["simply_supported"] = Field(
+        "simply_supported", description="End conditions (v = 0 at both ends, u = 0 at x = 0)")
+    E: float | None = Q(None, unit="Pa", description="Young's modulus of all segments", gt=0)
+    density: float | None = Q(None, unit="kg/m^3", description="Density of all segments", gt=0)
+    segments: list[Segment] = Field(min_length=1, description="Segments from the left support")
+    damping_ratio: float = Field(
+        description="Rayleigh damping ratio at the first two bending frequencies [-]",
+        ge=0, lt=1)
+
+    @model_validator(mode="after")
+    def _segments(self) -> Bridge:
+        total = sum(s.length for s in self.segments)
+        if abs(total - self.span) > 1e-9 * self.span:
+            raise PydanticCustomError(
+                "segments", "segment lengths add up to {total} m, not the span {span} m",
+                {"at": "segments", "total": round(total, 12), "span": self.span})
+        for i, s in enumerate(self.segments):
+            for name in ("E", "density"):
+                if getattr(s, name) is None and getattr(self, name) is None:
+                    raise PydanticCustomError(
+                        "segments", "segment {i} has no {name} and bridge.{name} is not given",
+                        {"at": f"segments.{i}.{name}", "i": i, "name": name})
+        return self
+
+
+class Rail(Spec):
+    """The rails (paper Table 7); all rails of the track act together."""
+
+    E: float = Q(210e9, unit="Pa", description="Young's modulus (steel)", gt=0)
+    area: float = Q(unit="m^2", description="Cross-section area of one rail", gt=0)
+    inertia: float = Q(unit="m^4", description="Second moment of area of one rail", gt=0)
+    density: float = Q(7850.0, unit="kg/m^3", description="Density (steel)", gt=0)
+    count: int = Field(2, description="Number of rails carried by the girder line", ge=1)
+    damping_ratio: float = Field(0.005, description="Rayleigh damping ratio [-]", ge=0, lt=1)
+
+
+class BallastSpec(Spec):
+    """Ballast (and sleepers) per unit length of track (paper Table 6)."""
+
+    vertical_stiffness: float = Q(unit="N/m^2", description="Vertical stiffness k_BL", ge=0)
+    horizontal_stiffness: float | None = Q(
+        None, unit="N/m^2", description="Longitudinal stiffness on the axial DOFs "
+        "(default: vertical_stiffness)", ge=0)
+    vertical_damping: float = Q(0.0, unit="N s/m^2", description="Vertical damping c_BL", ge=0)
+    horizontal_damping: float | None = Q(
+        None, unit="N s/m^2", description="Longitudinal damping (default: vertical_damping)", ge=0)
+    mass_per_length: float = Q(0.0, unit="kg/m", description="Ballast mass m_BL", ge=0)
+
+
+class Model(Spec):
+    """How the track and the bridge are modelled (MODEL.md section 2)."""
+
+    formulation: Literal["winkler", "two_layer"] = Field(
+        "winkler", description="winkler: composite beam on a foundation (the paper's reading); "
+        "two_layer: rail on ballast on bridge")
+    element_size: float = Q(1.0, unit="m", description="Largest element length", gt=0)
+    rail_ends: Literal["pinned", "extended"] = Field(
+        "pinned", description="two_layer only: rail pinned at the bridge ends, or extended onto "
+        "ballast on rigid ground")
+    extension_length: float = Q(
+        10.0, unit="m", description="two_layer, extended: rail length beyond each bridge end",
+        gt=0)
+
+
+class Analysis(Spec):
+    """Speed and time integration."""
+
+    speed: float = Q(unit="m/s", description="Train speed", gt=0)
+    dt: float = Q(1e-3, unit="s", description="Time step", gt=0)
+    end_time: float | None = Q(
+        None, unit="s", description="End of the analysis (default: last axle off the loaded "
+        "track plus tail)", gt=0)
+    tail: float = Q(0.5, unit="s", description="Free vibration after the last axle leaves", ge=0)
+    newmark_gamma: float = Field(0.5, description="Newmark gamma [-]", ge=0.5, le=1.0)
+    newmark_beta: float = Field(0.25, description="Newmark beta [-]", gt=0, le=0.5)
+    gravity: float = Q(9.81, unit="m/s^2", description="Gravitational acceleration", gt=0)
+
+
+class Output(Spec):
+    """What to record."""
+
+    points: list[float] | None = Field(
+        None, min_length=1, description="Positions along the bridge [m] (default: mid-span)")
+
+
+class Case(Spec):
+    """A vtb case: one vehicle crossing one bridge at one speed."""
+
+    name: str | None = Field(
+        None, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$",
+        description="Case name, used for the results folder (default: the file name)")
+    description: str = Field("", description="Free text")
+    vehicle: Vehicle
+    irregularity: Irregularity = Field(
+        default_factory=lambda: NoIrregularity(type="none"), description="Track irregularity")
+    bridge: Bridge
+    rail: Rail | None = Field(None, description="The rails (omit: no rail)")
+    ballast: BallastSpec | None = Field(None, description="The ballast (omit: no ballast)")
+    model: Model = Field(default_factory=lambda: Model(), description="Track-bridge model")
+    analysis: Analysis
+    output: Output = Field(default_factory=lambda: Output(), description="Recorded output")
+
+    @model_validator(mode="after")
+    def _consistency(self) -> Case:
+        if self.model.formulation == "two_layer" and (self.rail is None or self.ballast is None):
+            raise PydanticCustomError(
+                "two_layer", "formulation two_layer needs both a rail and a ballast section",
+                {"at": "model.formulation"})
+        if self.vehicle.model == "moving_force" and self.irregularity.type != "none":
+            raise PydanticCustomError(
+                "irregularity", "irregularity.type must be 'none' for a moving_force vehicle "
+                "(constant forces do not follow the rail)", {"at": "irregularity.type"})
+        for x in self.output.points or []:
+            if not 0 <= x <= self.bridge.span:
+                raise PydanticCustomError(
+                    "output", "output point {x} m is off the bridge (0 to {span} m)",
+                    {"at": "output.points", "x": x, "span": self.bridge.span})
+        return self
+
+    # --- derived ----------------------------------------------------------------------------
+    @property
+    def points(self) -> list[float]:
+        return list(self.output.points) if self.output.points else [self.bridge.span / 2]
+
+    @property
+    def loaded_length(self) -> float:
+        """Length of track carrying the loads [m]."""
+        ext = (self.model.formulation == "two_layer" and self.model.rail_ends == "extended")
+        return self.bridge.span + (2 * self.model.extension_length if ext else 0.0)
+
+    @property
+    def end_time(self) -> float:
+        if self.analysis.end_time is not None:
+            return self.analysis.end_time
+        ext = (self.loaded_length - self.bridge.span) / 2
+        last = self.vehicle.axle_distances[-1]
+        return (self.bridge.span + ext + last) / self.analysis.speed + self.analysis.tail
+
+    def resolved(self, name: str) -> Case:
+        """The case with every default that depends on others filled in: what is run."""
+        return self.model_copy(update={
+            "name": self.name or name,
+            "analysis": self.analysis.model_copy(update={"end_time": self.end_time}),
+            "output": self.output.model_copy(update={"points": self.points}),
+        })

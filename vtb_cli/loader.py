@@ -1,0 +1,262 @@
+"""Reading case files: YAML text -> raw mapping -> overrides -> validated :class:`Case`.
+
+Every failure becomes one :class:`CaseError` naming the file, the key path and what was
+expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import typing
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from .case import Case
+from .errors import CaseError
+from .units import SUFFIXES
+
+TOP_HINT = "a mapping with the sections vehicle, bridge and analysis (see docs/case-file.md)"
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """SafeLoader that refuses duplicate keys instead of keeping the last one silently."""
+
+
+def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False):
+    seen: dict[Any, Any] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            mark = key_node.start_mark
+            raise CaseError(f"line {mark.line + 1}, column {mark.column + 1}: duplicate key "
+                            f"{key!r}", key=None)
+        seen[key] = True
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def parse_yaml(text: str, file: str) -> Any:
+    try:
+        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+    except CaseError as e:
+        raise CaseError(e.message, file=file) from None
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
+        what = " ".join(p for p in (e.context, e.problem) if p)
+        raise CaseError(f"{where}YAML syntax error: {what}", file=file) from None
+    except yaml.YAMLError as e:
+        raise CaseError(f"YAML error: {e}", file=file) from None
+
+
+def read_mapping(path: Path) -> dict[str, Any]:
+    """The raw top-level mapping of a case file."""
+    file = str(path)
+    if not path.exists():
+        raise CaseError("file does not exist", file=file)
+    if path.is_dir():
+        raise CaseError("is a directory, expected a YAML case file", file=file)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise CaseError("not a text file (expected UTF-8 YAML)", file=file) from None
+    except OSError as e:
+        raise CaseError(f"cannot be read: {e.strerror}", file=file) from None
+    if "\x00" in text:
+        raise CaseError("not a text file (expected UTF-8 YAML)", file=file)
+    data = parse_yaml(text, file)
+    if data is None:
+        raise CaseError(f"the file is empty; expected {TOP_HINT}", file=file)
+    if not isinstance(data, dict):
+        raise CaseError(f"expected {TOP_HINT}, got a {type(data).__name__}", file=file)
+    return data
+
+
+# ---------------------------------------------------------------------------------------------
+# overrides
+
+
+def _stem(key: str) -> str:
+    for suffix in sorted(SUFFIXES, key=len, reverse=True):
+        if key.endswith("_" + suffix):
+            return key[: -len(suffix) - 1]
+    return key
+
+
+def apply_override(data: dict[str, Any], assignment: str) -> None:
+    """Apply ``key.path=value`` (value parsed as YAML) to the raw mapping, in place.
+
+    Setting a quantity replaces it in whatever unit the file gave it: ``analysis.speed_kmh=80``
+    removes ``analysis.speed``. List items are addressed by index: ``bridge.segments.1.area=2``.
+    """
+    if "=" not in assignment:
+        raise CaseError("expected KEY.PATH=VALUE", file="--set", key=assignment)
+    path, _, text = assignment.partition("=")
+    parts = path.strip().split(".")
+    if not all(parts):
+        raise CaseError("empty key in the path", file="--set", key=path)
+    value = parse_yaml(text, "--set " + path)
+    node: Any = data
+    for i, part in enumerate(parts[:-1]):
+        where = ".".join(parts[: i + 1])
+        if isinstance(node, list):
+            if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
+                raise CaseError(f"expected a list index from 0 to {len(node) - 1}",
+                                file="--set", key=where)
+            node = node[int(part)]
+        elif isinstance(node, dict):
+            if not isinstance(node.get(part), dict | list):
+                node[part] = {}
+            node = node[part]
+        else:
+            raise CaseError("is not a section", file="--set", key=where)
+    last = parts[-1]
+    if isinstance(node, list):
+        if not last.isdigit() or int(last) >= len(node):
+            raise CaseError(f"expected a list index from 0 to {len(node) - 1}",
+                            file="--set", key=path)
+        node[int(last)] = value
+        return
+    stem = _stem(last)
+    for key in [k for k in node if isinstance(k, str) and k != last and _stem(k) == stem]:
+        del node[key]
+    node[last] = value
+
+
+# ---------------------------------------------------------------------------------------------
+# validation errors -> one sentence
+
+
+def _unwrap(annotation: Any) -> list[Any]:
+    """Member types of an annotation: Optional, Union, Annotated and list peeled off."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(annotation)[0])
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        return [m for a in typing.get_args(annotation) for m in _unwrap(a)]
+    return [annotation]
+
+
+def _keys_of(model: type[BaseModel]) -> list[str]:
+    keys = []
+    for name, f in model.model_fields.items():
+        keys.append(name)
+        for s in (f.json_schema_extra or {}).get("unit_suffixes", []):  # type: ignore[union-attr]
+            keys.append(f"{name}_{s}")
+    return keys
+
+
+def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The model class whose fields the key at ``loc[:-1]`` belongs to."""
+    current: list[Any] = [Case]
+    for part in loc[:-1]:
+        nxt: list[Any] = []
+        for t in current:
+            if isinstance(t, type) and issubclass(t, BaseModel):
+                if part in t.model_fields:
+                    nxt += _unwrap(t.model_fields[part].annotation)
+                elif isinstance(part, str):  # a discriminator tag
+                    tag = t.model_fields.get("model") or t.model_fields.get("type")
+                    if tag is not None and part in typing.get_args(tag.annotation):
+                        nxt.append(t)
+            elif typing.get_origin(t) is list and isinstance(part, int):
+                nxt += _unwrap(typing.get_args(t)[0])
+        current = nxt
+        if not current:
+            return None
+    models = [t for t in current if isinstance(t, type) and issubclass(t, BaseModel)]
+    if len(models) > 1:  # still ambiguous: a tagged union whose tag is the next element
+        models = [m for m in models if _tag_matches(m, loc[-1])] or models
+    return models[0] if models else None
+
+
+def _tag_matches(model: type[BaseModel], value: Any) -> bool:
+    tag = model.model_fields.get("model") or model.model_fields.get("type")
+    return tag is not None and value in typing.get_args(tag.annotation)
+
+
+_TAGS = {"nine_dof", "moving_force", "none", "harmonic"}
+
+
+def _path(loc: tuple[Any, ...]) -> str:
+    parts = []
+    for i, p in enumerate(loc):
+        if i > 0 and loc[i - 1] in ("vehicle", "irregularity") and p in _TAGS:
+            continue
+        if isinstance(p, str) and p.startswith("function-"):
+            continue
+        parts.append(str(p))
+    return ".".join(parts)
+
+
+def _sentence(err: dict[str, Any]) -> tuple[str, str]:
+    loc = tuple(err["loc"])
+    at = (err.get("ctx") or {}).get("at")
+    if at:
+        loc += tuple(int(p) if p.isdigit() else p for p in str(at).split("."))
+    kind = err["type"]
+    got = err.get("input")
+    if kind == "extra_forbidden":
+        model = _model_at(loc)
+        valid = _keys_of(model) if model else []
+        close = difflib.get_close_matches(str(loc[-1]), valid, n=1, cutoff=0.6)
+        hint = f"did you mean '{close[0]}'?" if close else (
+            "valid keys: " + ", ".join(k for k in valid if "_" not in k or k in (
+                model.model_fields if model else {})) if valid else "")
+        return _path(loc), "unknown key" + (f"; {hint}" if hint else "")
+    if kind == "missing":
+        return _path(loc), "missing required key"
+    if kind in ("union_tag_not_found", "union_tag_invalid"):
+        tags = err.get("ctx", {}).get("expected_tags", "")
+        disc = err.get("ctx", {}).get("discriminator", "").strip("'")
+        return _path(loc + ((disc,) if disc else ())), f"expected one of {tags}" + (
+            f", got {err['ctx'].get('tag')!r}" if kind == "union_tag_invalid" else "")
+    if kind == "model_type" or kind == "dict_type":
+        return _path(loc), f"expected a mapping (section), got {_show(got)}"
+    msg = err["msg"]
+    msg = msg[0].lower() + msg[1:] if msg else msg
+    msg = msg.replace("input should be greater", "expected a value greater")
+    msg = msg.replace("input should be less", "expected a value less")
+    msg = msg.replace("input should be", "expected").replace("value error, ", "")
+    if kind in ("finite_number",) or kind.endswith("_parsing") or kind.endswith("_type") or kind in (
+        "greater_than", "greater_than_equal", "less_than", "less_than_equal", "literal_error",
+        "string_pattern_mismatch", "too_short", "int_from_float",
+    ):
+        msg += f", got {_show(got)}"
+    return _path(loc), msg
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    text = repr(value)
+    return text if len(text) < 60 else text[:57] + "..."
+
+
+def validate(data: dict[str, Any], file: str) -> Case:
+    """Validate a raw mapping into a Case, or raise one CaseError."""
+    try:
+        return Case.model_validate(data)
+    except ValidationError as e:
+        errors = e.errors(include_url=False)
+        key, message = _sentence(errors[0])
+        if len(errors) > 1:
+            message += f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})"
+        raise CaseError(message, file=file, key=key or None) from None
+
+
+def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
+    """Load, override, validate and resolve a case file."""
+    path = Path(path)
+    data = read_mapping(path)
+    for assignment in overrides:
+        apply_override(data, assignment)
+    return validate(data, str(path)).resolved(path.stem)

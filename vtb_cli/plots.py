@@ -1,0 +1,86 @@
+"""Figures of a run or a sweep. Each function takes results and returns a matplotlib Figure."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .core.simulate import Response
+
+
+def _figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(figsize=(8, 4.5), layout="constrained")
+
+
+def displacement(r: Response, title: str):
+    """Bridge displacement histories at the output points, with the quasi-static reference."""
+    fig, ax = _figure()
+    for i, x in enumerate(r.x_out):
+        line, = ax.plot(r.t, r.u[:, i] * 1e3, lw=1.0, label=f"dynamic, x = {x:g} m")
+        ax.plot(r.t, r.static[:, i] * 1e3, "--", lw=0.9, color=line.get_color(),
+                label=f"quasi-static, x = {x:g} m")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("bridge displacement [mm] (positive downward)")
+    ax.set_title(f"{title}: bridge displacement")
+    ax.invert_yaxis()
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def wheel_forces(r: Response, title: str):
+    """Axle forces (sum of the wheels of each axle) on the track over time."""
+    fig, ax = _figure()
+    F = r.axle_forces
+    d = r.wheels.axle_distances
+    for k in range(F.shape[1]):
+        ax.plot(r.t, F[:, k] / 1e3, lw=0.8, label=f"axle {k + 1} (d = {d[k]:g} m)")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("axle force on the track [kN] (positive downward)")
+    ax.set_title(f"{title}: axle forces")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def overlay(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str,
+            ylabel: str = "mid-span displacement [mm] (positive downward)"):
+    """Several displacement histories (label, t [s], u [m]) on one axis (paper Figs 6-8)."""
+    fig, ax = _figure()
+    for label, t, u in curves:
+        ax.plot(t, np.asarray(u) * 1e3, lw=0.9, label=label)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.invert_yaxis()
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def maxima(x: np.ndarray, y: np.ndarray, xlabel: str, title: str, log_x: bool = False,
+           series_label: str = "vtb"):
+    """Max downward displacement against a swept parameter."""
+    fig, ax = _figure()
+    ax.plot(x, np.asarray(y) * 1e3, "o-", label=series_label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("max downward mid-span displacement [mm]")
+    ax.set_title(title)
+    if log_x:
+        ax.set_xscale("log")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def save(fig, path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,50 @@
+"""Scalar results of a run: peaks, times, quasi-static reference, dynamic amplification."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .core.simulate import Response
+
+
+@dataclass(frozen=True)
+class PointSummary:
+    x: float  # [m]
+    max_displacement: float  # largest downward displacement [m]
+    time_of_max: float  # [s]
+    max_abs_acceleration: float  # [m/s^2]
+    time_of_max_acceleration: float  # [s]
+    static_max_displacement: float  # quasi-static reference under the static wheel loads [m]
+    dynamic_amplification: float  # max_displacement / static_max_displacement, nan if undefined
+
+    def as_row(self) -> dict[str, float]:
+        return asdict(self)
+
+
+COLUMNS = {
+    "x": "x [m]",
+    "max_displacement": "max downward displacement [m]",
+    "time_of_max": "time of max displacement [s]",
+    "max_abs_acceleration": "max |acceleration| [m/s^2]",
+    "time_of_max_acceleration": "time of max |acceleration| [s]",
+    "static_max_displacement": "max quasi-static displacement [m]",
+    "dynamic_amplification": "dynamic amplification [-]",
+}
+
+
+def summarize(r: Response) -> list[PointSummary]:
+    """One summary per output point. Ties in the maximum take the earliest time."""
+    out = []
+    for i, x in enumerate(r.x_out):
+        u, a, s = r.u[:, i], r.a[:, i], r.static[:, i]
+        k, ka = int(np.argmax(u)), int(np.argmax(np.abs(a)))
+        smax = float(s.max())
+        out.append(PointSummary(
+            x=float(x), max_displacement=float(u[k]), time_of_max=float(r.t[k]),
+            max_abs_acceleration=float(abs(a[ka])), time_of_max_acceleration=float(r.t[ka]),
+            static_max_displacement=smax,
+            dynamic_amplification=float(u[k] / smax) if smax > 0 else float("nan"),
+        ))
+    return out
