@@ -311,7 +311,7 @@ class Case(Spec):
     """A vtb case: one vehicle crossing one bridge at one speed."""
 
     name: str | None = Field(
-        None, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$",
+        None, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.,=+-]*$",
         description="Case name, used for the results folder (default: the file name)")
     description: str = Field("", description="Free text")
     vehicle: Vehicle

@@ -1,4 +1,8 @@
-"""Running a case from a file: load, solve, write atomically. Shared by ``run`` and ``sweep``."""
+"""Running a case: load and check, solve, write atomically.
+
+One code path for a case, whether run alone (``vtb run``) or in a sweep (``vtb sweep``):
+:func:`prepare` in the process that reads the files, :func:`execute` wherever it runs.
+"""
 
 from __future__ import annotations
 
@@ -16,11 +20,22 @@ def default_folder(case: Case) -> Path:
     return Path("results") / (case.name or "case")
 
 
+def prepare(path: Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
+    """Load, override, validate and resolve a case file (raises CaseError)."""
+    return load_case(path, list(overrides))
+
+
+def execute(case: Case, folder: Path, overwrite: bool = False, plots: bool = True,
+            meta: dict[str, str] | None = None) -> list[PointSummary]:
+    """Solve a resolved case and write its results folder atomically."""
+    with atomic_dir(Path(folder), overwrite) as tmp:
+        r = solve(case)
+        return write_run(tmp, case, r, meta=meta, plots=plots)
+
+
 def run_case(path: Path, overrides: list[str], out: Path | None = None,
              overwrite: bool = False) -> tuple[Case, list[PointSummary], Path]:
-    case = load_case(path, overrides)
+    case = prepare(path, overrides)
     folder = Path(out) if out is not None else default_folder(case)
-    with atomic_dir(folder, overwrite) as tmp:
-        r = solve(case)
-        rows = write_run(tmp, case, r)
+    rows = execute(case, folder, overwrite)
     return case, rows, folder
