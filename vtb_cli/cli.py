@@ -116,6 +116,105 @@ def validate(case: CaseArg, set_: SetOpt = None) -> None:
         typer.echo(f"{case}: valid case '{c.name}'")
 
 
+PRESET_HELP = ("Named sweep: ballast-stiffness (Table 8: 1e3,5e3,1e4,5e4,1e5 kN/m^2), "
+               "ballast-damping (Fig. 8: 0,25,50,80 kNs/m^2), speed (20:300:10 km/h).")
+
+
+@app.command()
+def sweep(
+    preset: Annotated[str | None, typer.Argument(help=PRESET_HELP, show_default=False)] = None,
+    case: Annotated[Path, typer.Option("--case", "-c", help="Base case file.")] = Path(
+        "configs/paper.yaml"),
+    param: Annotated[list[str] | None, typer.Option(
+        "--param", "-p", help="Case key to sweep (repeat for a grid), e.g. analysis.speed_kmh.",
+        show_default=False)] = None,
+    values: Annotated[list[str] | None, typer.Option(
+        "--values", "-v", help="Values of the matching --param: 1e3,5e3 or START:STOP:STEP.",
+        show_default=False)] = None,
+    set_: SetOpt = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", "-o", help="Sweep folder [default: results/<case>-<sweep>].",
+        show_default=False)] = None,
+    jobs: Annotated[int | None, typer.Option(
+        "--jobs", "-j", min=1, help="Parallel cases [default: number of cores].",
+        show_default=False)] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Run on a Dask cluster: tcp://HOST:PORT of its scheduler.",
+        show_default=False)] = None,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace the table of a different sweep in the folder.")] = False,
+    case_plots: Annotated[bool, typer.Option(
+        "--case-plots/--no-case-plots", help="Write each case's two plots.")] = True,
+) -> None:
+    """Run a family of cases in parallel; write sweep.csv, histories.png and maxima.png.
+
+    Cases already in the folder (same resolved case) are reused, so an interrupted sweep
+    resumes where it stopped.
+
+    Example: vtb sweep ballast-stiffness      (the paper's Table 8)
+
+    Example: vtb sweep --param analysis.speed_kmh --values 20:300:10 --param
+    ballast.vertical_stiffness_kN_per_m2 --values 1e4,6e4 --jobs 2
+    """
+    with _guard():
+        from .sweep import PRESETS, Sweep, parse_values, run_sweep
+
+        params, vals = list(param or []), list(values or [])
+        if preset is not None:
+            if preset not in PRESETS:
+                raise CaseError(f"unknown sweep {preset!r}; expected one of "
+                                f"{', '.join(PRESETS)} or --param KEY --values ...")
+            if params:
+                raise CaseError("give either a named sweep or --param, not both")
+            key, default = PRESETS[preset]
+            if len(vals) > 1:
+                raise CaseError("a named sweep takes one --values")
+            params, vals = [key], vals or [default]
+        if not params:
+            raise CaseError("nothing to sweep: name a sweep (ballast-stiffness, "
+                            "ballast-damping, speed) or give --param KEY --values ...")
+        if len(params) != len(vals):
+            raise CaseError(f"each --param needs one --values: got {len(params)} --param and "
+                            f"{len(vals)} --values")
+        sw = Sweep(base=case, keys=params, values=[parse_values(v) for v in vals],
+                   overrides=list(set_ or []))
+        name = preset or "-".join(k.split(".")[-1] for k in params)
+        folder = out or Path("results") / f"{case.stem}-{name}"
+        all_jobs = sw.jobs()  # every case validated before anything runs
+        table, all_jobs, n_run = _run_with_progress(sw, folder, jobs, scheduler, overwrite,
+                                                    case_plots, all_jobs)
+        typer.echo(_format_table(table))
+        typer.echo(f"{n_run} case(s) run, {len(all_jobs) - n_run} reused; results: {folder}")
+
+
+def _run_with_progress(sw, folder, jobs, scheduler, overwrite, case_plots, all_jobs):
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    from .sweep import run_sweep
+
+    with Progress("[progress.description]{task.description}", BarColumn(),
+                  MofNCompleteColumn(), TimeElapsedColumn(), transient=False,
+                  console=_stderr_console()) as bar:
+        task = bar.add_task("cases", total=None)
+
+        def progress(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        return run_sweep(sw, folder, jobs=jobs, scheduler=scheduler, overwrite=overwrite,
+                         plots=case_plots, progress=progress, all_jobs=all_jobs)
+
+
+def _stderr_console():
+    from rich.console import Console
+
+    return Console(stderr=True)
+
+
+def _format_table(table) -> str:
+    shown = table.drop(columns=["case folder"])
+    return shown.to_string(index=False, float_format=lambda v: f"{v:.4g}")
+
+
 def main() -> None:
     app()
 

@@ -84,3 +84,23 @@ def save(fig, path) -> None:
 
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def maxima_grid(jobs, keys, y, xlabel: str, value_label, title: str, log_x: bool = False):
+    """Max displacement against the first parameter, one line per value of the second."""
+    fig, ax = _figure()
+    second = sorted({j.values[1] for j in jobs})
+    y = np.asarray(y)
+    for v2 in second:
+        idx = [i for i, j in enumerate(jobs) if j.values[1] == v2]
+        ax.plot([jobs[i].values[0] for i in idx], y[idx] * 1e3, "o-", ms=3,
+                label=value_label(keys[1], v2))
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("max downward mid-span displacement [mm]")
+    ax.set_title(title)
+    if log_x:
+        ax.set_xscale("log")
+    ax.grid(alpha=0.3, which="both")
+    if len(second) <= 12:
+        ax.legend(loc="best", fontsize="small")
+    return fig
