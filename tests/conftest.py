@@ -1,0 +1,31 @@
+"""Shared fixtures: repository paths and a CLI runner that reports the project's exit codes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "configs"
+DATA = Path(__file__).resolve().parent / "data"
+
+
+@pytest.fixture
+def paper_yaml() -> Path:
+    return CONFIGS / "paper.yaml"
+
+
+@pytest.fixture
+def cli():
+    """Invoke ``vtb`` in-process: cli(args...) -> click Result (exit_code, output, stderr)."""
+    from typer.testing import CliRunner
+
+    from vtb_cli.cli import app
+
+    runner = CliRunner()
+
+    def invoke(*args: str):
+        return runner.invoke(app, [str(a) for a in args])
+
+    return invoke

@@ -1,0 +1,55 @@
+"""End to end: `vtb run` on the paper case writes the five result files with sane content."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from vtb_cli.loader import load_case
+from vtb_cli.results import FILES
+
+G = 9.81
+
+
+def test_run_paper_writes_five_files(cli, paper_yaml, tmp_path):
+    out = tmp_path / "paper"
+    r = cli("run", paper_yaml, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
+    assert "max downward displacement" in r.output
+    hist = pd.read_csv(out / "history.csv")
+    assert list(hist.columns[:4]) == ["t [s]", "u@x=15 [m]", "v@x=15 [m/s]", "a@x=15 [m/s^2]"]
+    assert [c for c in hist.columns if c.startswith("axle")] == [
+        f"axle{k} force [N]" for k in range(1, 5)]
+    # default end time: last axle (18 m behind) off the 30 m span at 50 km/h, plus 0.5 s tail
+    v = 50 / 3.6
+    assert hist["t [s]"].iloc[-1] == pytest.approx(np.ceil(((30 + 18) / v + 0.5) / 1e-3) * 1e-3)
+    # the axle forces oscillate around the static axle load 2 W, W = g (m_w + m_B/4 + m_CB/8);
+    # 0.5 % because the transient at t = 0 makes the mean over the record slightly uneven
+    W = G * (750 + 14000 / 4 + 44420 / 8)
+    assert hist["axle1 force [N]"].mean() == pytest.approx(2 * W, rel=5e-3)
+    summary = pd.read_csv(out / "summary.csv")
+    u_max = hist["u@x=15 [m]"].max()
+    assert summary["max downward displacement [m]"].iloc[0] == pytest.approx(u_max, rel=1e-9)
+    # the paper reports 9.10e-5 m (x g = 8.93e-4 m) at 2.21 s; vtb's reading gives ~8.6e-4 m
+    assert 0.9 < u_max / (9.10e-5 * G) < 1.0
+
+
+def test_resolved_case_reloads_identically(cli, paper_yaml, tmp_path):
+    out = tmp_path / "p"
+    assert cli("run", paper_yaml, "--out", out).exit_code == 0
+    again = load_case(out / "case.yaml")
+    assert again == load_case(paper_yaml)
+    text = (out / "case.yaml").read_text()
+    assert "# vtb_version:" in text and "# command:" in text and "# time:" in text
+
+
+def test_set_override_changes_the_case(cli, paper_yaml, tmp_path):
+    out = tmp_path / "p"
+    r = cli("run", paper_yaml, "--out", out, "--set", "analysis.speed_kmh=80",
+            "--set", "analysis.tail=0.1")
+    assert r.exit_code == 0, r.output
+    c = load_case(out / "case.yaml")
+    assert c.analysis.speed == pytest.approx(80 / 3.6, rel=1e-12)
+    assert c.analysis.tail == 0.1

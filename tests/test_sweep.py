@@ -1,0 +1,167 @@
+"""`vtb sweep`: expansion, the Table 8 reduction column, caching/resume, Dask, SIGKILL."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from vtb_cli.errors import CaseError
+from vtb_cli.sweep import Sweep, case_hash, column_name, parse_values, run_sweep
+
+FAST = ["analysis.tail=0.05"]  # short free-vibration tail: the peaks come during the passage
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("1e3,5e3,1e4", [1e3, 5e3, 1e4]),
+    ("20:60:10", [20, 30, 40, 50, 60]),
+    ("0:1:0.25", [0, 0.25, 0.5, 0.75, 1.0]),
+    ("20:65:10", [20, 30, 40, 50, 60]),
+    ("5", [5.0]),
+])
+def test_parse_values(text, expected):
+    assert parse_values(text) == pytest.approx(expected, abs=1e-12)
+
+
+@pytest.mark.parametrize("text", ["a,b", "1:2", "10:0:1", "0:10:0", "", "nan"])
+def test_parse_values_rejects(text):
+    with pytest.raises(CaseError):
+        parse_values(text)
+
+
+def test_column_names_carry_units():
+    assert column_name("ballast.vertical_stiffness_kN_per_m2") == \
+        "ballast.vertical_stiffness [kN/m^2]"
+    assert column_name("analysis.speed") == "analysis.speed [m/s]"
+    assert column_name("analysis.speed_kmh") == "analysis.speed [km/h]"
+
+
+def test_hash_ignores_name_and_follows_physics(paper_yaml):
+    from vtb_cli.loader import load_case
+
+    a = load_case(paper_yaml)
+    b = a.model_copy(update={"name": "other", "description": "x"})
+    c = load_case(paper_yaml, ["ballast.vertical_damping_kNs_per_m2=51"])
+    assert case_hash(a) == case_hash(b) != case_hash(c)
+
+
+def test_sweep_table_and_resume(paper_yaml, tmp_path):
+    sw = Sweep(paper_yaml, ["ballast.vertical_damping_kNs_per_m2"], [[0.0, 50.0, 80.0]], FAST)
+    table, jobs, n_run = run_sweep(sw, tmp_path, jobs=1, plots=False)
+    assert n_run == 3
+    for name in ("sweep.csv", "histories.png", "maxima.png", "sweep.json"):
+        assert (tmp_path / name).exists()
+    u = table["max downward displacement [m]"].to_numpy()
+    # Table 8's definition: reduction relative to the column's largest value
+    assert table["reduction [%]"].to_numpy() == pytest.approx(100 * (u.max() - u) / u.max())
+    # each case as `vtb run` writes it (plots off here)
+    for j in jobs:
+        assert (j.folder(tmp_path) / "history.csv").exists()
+    # second run: all cached, identical table
+    table2, _, n_run2 = run_sweep(sw, tmp_path, jobs=1, plots=False)
+    assert n_run2 == 0
+    pd.testing.assert_frame_equal(table, table2)
+    # a case removed is the only one rerun
+    import shutil
+
+    shutil.rmtree(jobs[1].folder(tmp_path))
+    _, _, n_run3 = run_sweep(sw, tmp_path, jobs=1, plots=False)
+    assert n_run3 == 1
+
+
+def test_different_sweep_in_same_folder_refused(paper_yaml, tmp_path):
+    from vtb_cli.errors import VtbError
+
+    run_sweep(Sweep(paper_yaml, ["analysis.speed_kmh"], [[50.0]], FAST), tmp_path, jobs=1,
+              plots=False)
+    with pytest.raises(VtbError, match="different sweep"):
+        run_sweep(Sweep(paper_yaml, ["analysis.speed_kmh"], [[60.0]], FAST), tmp_path, jobs=1,
+                  plots=False)
+
+
+def test_bad_value_fails_before_running(paper_yaml, tmp_path):
+    sw = Sweep(paper_yaml, ["analysis.speed_kmh"], [[50.0, -1.0]], FAST)
+    with pytest.raises(CaseError, match="analysis.speed"):
+        run_sweep(sw, tmp_path / "s", jobs=1)
+    assert not (tmp_path / "s").exists()
+
+
+def test_cli_grid_in_parallel(cli, paper_yaml, tmp_path):
+    out = tmp_path / "grid"
+    r = cli("sweep", "--case", paper_yaml, "-p", "analysis.speed_kmh", "-v", "40,60",
+            "-p", "ballast.vertical_stiffness_kN_per_m2", "-v", "1e4,6e4", "--jobs", "2",
+            "--no-case-plots", "--set", FAST[0], "--out", out)
+    assert r.exit_code == 0, r.output
+    df = pd.read_csv(out / "sweep.csv")
+    assert len(df) == 4
+    assert list(df.columns[:2]) == ["analysis.speed [km/h]", "ballast.vertical_stiffness [kN/m^2]"]
+    assert "4 case(s) run" in r.output
+    r2 = cli("sweep", "--case", paper_yaml, "-p", "analysis.speed_kmh", "-v", "40,60",
+             "-p", "ballast.vertical_stiffness_kN_per_m2", "-v", "1e4,6e4", "--jobs", "2",
+             "--no-case-plots", "--set", FAST[0], "--out", out)
+    assert "0 case(s) run, 4 reused" in r2.output
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["nonsense"], "unknown sweep"),
+    ([], "nothing to sweep"),
+    (["-p", "analysis.speed_kmh"], "each --param needs one --values"),
+    (["speed", "-p", "analysis.dt", "-v", "1"], "not both"),
+    (["speed", "-v", "1:x:2"], "--values"),
+])
+def test_cli_sweep_usage_errors(cli, paper_yaml, tmp_path, args, fragment):
+    r = cli("sweep", *args, "--case", paper_yaml, "--out", tmp_path / "s")
+    assert r.exit_code == 2
+    assert fragment in r.output
+    assert not (tmp_path / "s").exists()
+
+
+@pytest.mark.slow
+def test_dask_local_cluster(paper_yaml, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1",
+                                  dashboard_address=None, processes=True) as cluster:
+        sw = Sweep(paper_yaml, ["ballast.vertical_damping_kNs_per_m2"], [[0.0, 25.0, 50.0]],
+                   FAST)
+        table, jobs, n_run = run_sweep(sw, tmp_path, scheduler=cluster.scheduler_address,
+                                       plots=False)
+    assert n_run == 3
+    # same numbers as a local serial run of the same cases
+    local, _, _ = run_sweep(sw, tmp_path / "local", jobs=1, plots=False)
+    np.testing.assert_allclose(table["max downward displacement [m]"],
+                               local["max downward displacement [m]"], rtol=1e-12)
+
+
+@pytest.mark.slow
+def test_sweep_killed_with_sigkill_resumes(paper_yaml, tmp_path):
+    """SIGKILL mid-sweep: finished cases survive complete, no partial folder is reused."""
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "vtb_cli.cli", "sweep", "speed", "--values", "40:160:10",
+           "--case", str(paper_yaml), "--jobs", "1", "--no-case-plots", "--out", str(out),
+           "--set", FAST[0]]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    cases = out / "cases"
+    while time.time() < deadline:
+        done = [p for p in cases.glob("*") if not p.name.startswith(".")] if cases.exists() else []
+        if len(done) >= 3:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    finished = sorted(p.name for p in cases.iterdir() if not p.name.startswith("."))
+    assert 3 <= len(finished) < 13, "kill the sweep while it still has cases to run"
+    for name in finished:  # every visible case folder is complete
+        assert (cases / name / "summary.csv").exists() and (cases / name / "case.yaml").exists()
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert f"{13 - len(finished)} case(s) run, {len(finished)} reused" in r.stdout
+    assert not list(cases.glob(".*partial*"))
+    assert len(pd.read_csv(out / "sweep.csv")) == 13
