@@ -9,6 +9,7 @@ unit with a suffix (``speed_kmh``, ``stiffness_kN_per_m``; see :mod:`vtb_cli.uni
 from __future__ import annotations
 
 import math
+import typing
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -34,14 +35,37 @@ def Q(default: Any = ..., *, unit: str, description: str, **kw: Any) -> Any:
 def _number(value: Any) -> float | None:
     if isinstance(value, bool):
         return None
-    if isinstance(value, int | float):
-        return float(value)
-    if isinstance(value, str):
-        try:
+    try:
+        if isinstance(value, int | float | str):
             return float(value)
-        except ValueError:
-            return None
+    except (ValueError, OverflowError):  # OverflowError: an int beyond the float range
+        return float("inf") if isinstance(value, int) else None
     return None
+
+
+def _numeric(annotation: Any) -> bool:
+    """True for float/int fields (also Optional and list of them): YAML booleans are refused
+    there, since pydantic's lax mode would silently read ``true`` as 1."""
+    if annotation in (float, int):
+        return True
+    return any(_numeric(a) for a in typing.get_args(annotation))
+
+
+def _refuse_bools(cls: type[BaseModel], key: str, value: Any) -> None:
+    f = cls.model_fields.get(key)
+    if f is None or not _numeric(f.annotation):
+        return
+    items = value if isinstance(value, list) else [value]
+    for i, item in enumerate(items):
+        if isinstance(item, bool):
+            at = f"{key}.{i}" if isinstance(value, list) else key
+            raise PydanticCustomError("bool_number", "expected a number, got {value}",
+                                      {"at": at, "value": "true" if item else "false"})
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) < 60 else text[:57] + "..."
 
 
 class Spec(BaseModel):
@@ -60,6 +84,7 @@ class Spec(BaseModel):
         for key, value in data.items():
             hit = split_key(key, fields) if isinstance(key, str) and key not in fields else None
             if hit is None:
+                _refuse_bools(cls, key, value)
                 out[key] = value
                 continue
             name, suffix = hit
@@ -77,10 +102,10 @@ class Spec(BaseModel):
                     {"at": key, "name": name, "key": key},
                 )
             number = _number(value)
-            if number is None or not math.isfinite(number):
+            if number is None or not math.isfinite(number) or not math.isfinite(number * factor):
                 raise PydanticCustomError(
                     "unit_number", "expected a finite number, got {value}",
-                    {"at": key, "value": repr(value)},
+                    {"at": key, "value": _short(value)},
                 )
             out[name] = number * factor
         return out
@@ -115,9 +140,9 @@ class NineDof(Spec):
     """The paper's 9-DOF rail car (Tables 1-3): car body, two bogies, four wheelsets."""
 
     model: Literal["nine_dof"]
-    car_body: Body
-    front_bogie: Body
-    rear_bogie: Body
+    car_body: Body = Field(description="Car body (Table 1)")
+    front_bogie: Body = Field(description="Front bogie, centre at x = +a (Table 1)")
+    rear_bogie: Body = Field(description="Rear bogie, centre at x = -a (Table 1)")
     wheel_mass: float = Q(unit="kg", description="Mass of one wheel (half a wheelset)", gt=0)
     primary: SuspensionSpec = Field(description="Primary suspension, per wheel (K_P, C_P)")
     secondary: SuspensionSpec = Field(
@@ -314,14 +339,14 @@ class Case(Spec):
         None, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.,=+-]*$",
         description="Case name, used for the results folder (default: the file name)")
     description: str = Field("", description="Free text")
-    vehicle: Vehicle
+    vehicle: Vehicle = Field(description="The vehicle: nine_dof or moving_force (key 'model')")
     irregularity: Irregularity = Field(
         default_factory=lambda: NoIrregularity(type="none"), description="Track irregularity")
-    bridge: Bridge
+    bridge: Bridge = Field(description="The bridge girder line")
     rail: Rail | None = Field(None, description="The rails (omit: no rail)")
     ballast: BallastSpec | None = Field(None, description="The ballast (omit: no ballast)")
     model: Model = Field(default_factory=lambda: Model(), description="Track-bridge model")
-    analysis: Analysis
+    analysis: Analysis = Field(description="Speed and time integration")
     output: Output = Field(default_factory=lambda: Output(), description="Recorded output")
 
     @model_validator(mode="after")

@@ -7,6 +7,7 @@ expected.
 from __future__ import annotations
 
 import difflib
+import re
 import typing
 from pathlib import Path
 from typing import Any
@@ -25,14 +26,24 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     """SafeLoader that refuses duplicate keys instead of keeping the last one silently."""
 
 
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
+
 def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False):
     seen: dict[Any, Any] = {}
     for key_node, _ in node.value:
+        if key_node.tag == _MERGE_TAG:  # '<<: *anchor' merges; explicit keys override it
+            continue
         key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            mark = key_node.start_mark
-            raise CaseError(f"line {mark.line + 1}, column {mark.column + 1}: duplicate key "
-                            f"{key!r}", key=None)
+        mark = key_node.start_mark
+        where = f"line {mark.line + 1}, column {mark.column + 1}: "
+        try:
+            duplicate = key in seen
+        except TypeError:  # a list or mapping used as a key ('? [a, b]')
+            raise CaseError(f"{where}a key must be a name, got a {type(key).__name__}",
+                            key=None) from None
+        if duplicate:
+            raise CaseError(f"{where}duplicate key {key!r}", key=None)
         seen[key] = True
     return loader.construct_mapping(node, deep=deep)
 
@@ -53,6 +64,8 @@ def parse_yaml(text: str, file: str) -> Any:
         raise CaseError(f"{where}YAML syntax error: {what}", file=file) from None
     except yaml.YAMLError as e:
         raise CaseError(f"YAML error: {e}", file=file) from None
+    except RecursionError:
+        raise CaseError("YAML nested too deeply", file=file) from None
 
 
 def read_mapping(path: Path) -> dict[str, Any]:
@@ -89,6 +102,9 @@ def _stem(key: str) -> str:
     return key
 
 
+_INDEX = re.compile(r"-?[0-9]+\Z")
+
+
 def apply_override(data: dict[str, Any], assignment: str) -> None:
     """Apply ``key.path=value`` (value parsed as YAML) to the raw mapping, in place.
 
@@ -98,7 +114,7 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
     if "=" not in assignment:
         raise CaseError("expected KEY.PATH=VALUE", file="--set", key=assignment)
     path, _, text = assignment.partition("=")
-    parts = path.strip().split(".")
+    parts = [p.strip() for p in path.split(".")]
     if not all(parts):
         raise CaseError("empty key in the path", file="--set", key=path)
     value = parse_yaml(text, "--set " + path)
@@ -106,19 +122,22 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
     for i, part in enumerate(parts[:-1]):
         where = ".".join(parts[: i + 1])
         if isinstance(node, list):
-            if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
+            if not _INDEX.match(part) or not -len(node) <= int(part) < len(node):
                 raise CaseError(f"expected a list index from 0 to {len(node) - 1}",
                                 file="--set", key=where)
             node = node[int(part)]
         elif isinstance(node, dict):
-            if not isinstance(node.get(part), dict | list):
+            if node.get(part) is None:  # a section not in the file: --set creates it
                 node[part] = {}
+            elif not isinstance(node[part], dict | list):
+                raise CaseError(f"is a value ({_show(node[part])}), not a section",
+                                file="--set", key=where)
             node = node[part]
         else:
             raise CaseError("is not a section", file="--set", key=where)
     last = parts[-1]
     if isinstance(node, list):
-        if not last.isdigit() or int(last) >= len(node):
+        if not _INDEX.match(last) or not -len(node) <= int(last) < len(node):
             raise CaseError(f"expected a list index from 0 to {len(node) - 1}",
                             file="--set", key=path)
         node[int(last)] = value
