@@ -105,7 +105,8 @@ class Spec(BaseModel):
             if number is None or not math.isfinite(number) or not math.isfinite(number * factor):
                 raise PydanticCustomError(
                     "unit_number", "expected a finite number, got {value}",
-                    {"at": key, "value": _short(value)},
+                    {"at": key, "value": _short(value)
+                     if not isinstance(value, bool) else str(value).lower()},
                 )
             out[name] = number * factor
         return out

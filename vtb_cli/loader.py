@@ -6,6 +6,7 @@ expected.
 
 from __future__ import annotations
 
+import datetime
 import difflib
 import re
 import typing
@@ -40,7 +41,7 @@ def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: b
         try:
             duplicate = key in seen
         except TypeError:  # a list or mapping used as a key ('? [a, b]')
-            raise CaseError(f"{where}a key must be a name, got a {type(key).__name__}",
+            raise CaseError(f"{where}a key must be a name, got {_show(key)}",
                             key=None) from None
         if duplicate:
             raise CaseError(f"{where}duplicate key {key!r}", key=None)
@@ -232,12 +233,25 @@ def _sentence(err: dict[str, Any]) -> tuple[str, str]:
     if kind == "missing":
         return _path(loc), "missing required key"
     if kind in ("union_tag_not_found", "union_tag_invalid"):
-        tags = err.get("ctx", {}).get("expected_tags", "")
         disc = err.get("ctx", {}).get("discriminator", "").strip("'")
-        return _path(loc + ((disc,) if disc else ())), f"expected one of {tags}" + (
-            f", got {err['ctx'].get('tag')!r}" if kind == "union_tag_invalid" else "")
+        tags = err.get("ctx", {}).get("expected_tags") or _tags_at(loc, disc)
+        if kind == "union_tag_not_found":
+            return _path(loc + ((disc,) if disc else ())), f"missing required key; expected " \
+                f"one of {tags}"
+        return _path(loc + ((disc,) if disc else ())), f"expected one of {tags}, got " \
+            f"{_show(err['ctx'].get('tag'))}"
     if kind == "model_type" or kind == "dict_type":
         return _path(loc), f"expected a mapping (section), got {_show(got)}"
+    if kind == "too_short":
+        n = (err.get("ctx") or {}).get("min_length", 1)
+        return _path(loc), f"expected at least {n} item{'s' if n != 1 else ''}, got " + (
+            "an empty list" if got == [] else _show(got))
+    if kind == "int_from_float":
+        return _path(loc), f"expected a whole number, got {_show(got)}"
+    if kind == "string_pattern_mismatch" and loc == ("name",):
+        return _path(loc), ("expected a name of letters, digits and _ . , = + - (starting "
+                            f"with a letter or digit; it names the results folder), got "
+                            f"{_show(got)}")
     msg = err["msg"]
     msg = msg[0].lower() + msg[1:] if msg else msg
     msg = msg.replace("input should be greater", "expected a value greater")
@@ -251,24 +265,68 @@ def _sentence(err: dict[str, Any]) -> tuple[str, str]:
     return _path(loc), msg
 
 
+def _tags_at(loc: tuple[Any, ...], disc: str) -> str:
+    """The tags a tagged section accepts, quoted: "'nine_dof', 'moving_force'"."""
+    model = _model_at(loc + (disc,))
+    owner = _model_at(loc)
+    for m in (model, owner):
+        if m is None:
+            continue
+        if loc and loc[-1] in m.model_fields:
+            members = _unwrap(m.model_fields[loc[-1]].annotation)
+            tags = [t for x in members if isinstance(x, type) and issubclass(x, BaseModel)
+                    for f in [x.model_fields.get(disc)] if f is not None
+                    for t in typing.get_args(f.annotation)]
+            if tags:
+                return ", ".join(repr(t) for t in tags)
+    return "the documented values"
+
+
 def _show(value: Any) -> str:
     if isinstance(value, dict):
         return "a mapping"
     if isinstance(value, list):
         return "a list"
+    if isinstance(value, datetime.date):
+        return f"the date {value.isoformat()}"
     text = repr(value)
     return text if len(text) < 60 else text[:57] + "..."
 
 
+_SECTIONS = ("vehicle", "bridge", "analysis")
+
+
+def _first(errors: list[Any]) -> Any:
+    """The error to report: a mistyped key explains the 'missing' one it causes, so unknown and
+    non-string keys go first; otherwise pydantic's order (the order of the schema)."""
+    keys = [e for e in errors if e["type"] in ("extra_forbidden", "invalid_key")]
+    return (keys or errors)[0]
+
+
+def _explained(err: Any, first: Any, message: str) -> bool:
+    """A 'missing' key that the reported unknown key's suggestion names (a typo) is not news."""
+    hint = re.search(r"did you mean '([^']+)'", message)
+    loc, at = tuple(err["loc"]), tuple(first["loc"])
+    return bool(hint and err["type"] == "missing" and loc[:-1] == at[:-1]
+                and _stem(hint.group(1)) == loc[-1])
+
+
 def validate(data: dict[str, Any], file: str) -> Case:
     """Validate a raw mapping into a Case, or raise one CaseError."""
+    if not any(k in data for k in _SECTIONS):
+        keys = ", ".join(_show(k) if not isinstance(k, str) else k for k in list(data)[:5])
+        raise CaseError(f"none of the sections vehicle, bridge and analysis is there (found "
+                        f"{keys}{', ...' if len(data) > 5 else ''}); expected {TOP_HINT}",
+                        file=file)
     try:
         return Case.model_validate(data)
     except ValidationError as e:
         errors = e.errors(include_url=False)
-        key, message = _sentence(errors[0])
-        if len(errors) > 1:
-            message += f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})"
+        first = _first(errors)
+        key, message = _sentence(first)
+        others = [e for e in errors if e is not first and not _explained(e, first, message)]
+        if others:
+            message += f" (and {len(others)} more problem{'s' if len(others) > 1 else ''})"
         raise CaseError(message, file=file, key=key or None) from None
 
 
