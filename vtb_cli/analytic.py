@@ -31,8 +31,7 @@ L. Fryba, Vibration of Solids and Structures under Moving Loads, Noordhoff 1972 
 1999, chapter 1 (constant force moving on a simply supported beam, modal solution).
 R. W. Clough, J. Penzien, Dynamics of Structures, chapters 2-3 (damped free and harmonic
 response of an SDOF oscillator).
-M. Hetenyi, Beams on Elastic Foundation, 1946 (simply supported beam on a Winkler foundation,
-series solution).
+M. Hetenyi, Beams on Elastic Foundation, 1946 (beams on a Winkler foundation).
 """
 
 from __future__ import annotations
@@ -258,7 +257,7 @@ def sdof_harmonic(t, omega, xi, p0, Omega) -> tuple[np.ndarray, np.ndarray, np.n
 
     References
     ----------
-    Clough & Penzien, Dynamics of Structures, eq. 3-18 (damped) and 3-8 (undamped).
+    Clough & Penzien, Dynamics of Structures, chapter 3 (harmonic loading).
     """
     t, omega, xi, p0, Omega = _broadcast(t, omega, xi, p0, Omega)
     _check(omega, xi)
@@ -300,7 +299,7 @@ def fryba_modal_coordinates(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Modal coordinates q_n(t), q_n', q_n'' of a constant force moving over a s.s. beam.
 
-    With w(x, t) = sum_n q_n(t) sin(n pi x / L), each mode obeys (Fryba eq. 1.13)
+    With w(x, t) = sum_n q_n(t) sin(n pi x / L), each mode obeys (Fryba, chapter 1)
 
         q_n'' + 2 xi_n omega_n q_n' + omega_n^2 q_n = (2 P / (m L)) sin(Omega_n t),
 
@@ -330,7 +329,7 @@ def fryba_modal_coordinates(
 
     References
     ----------
-    Fryba (1972/1999), chapter 1, eqs 1.13-1.30.
+    Fryba (1972/1999), chapter 1 (the modal solution of the simply supported beam).
     """
     t = np.asarray(t, dtype=float)
     if v <= 0:
