@@ -26,6 +26,7 @@ def atomic_dir(target: Path, overwrite: bool = False) -> Iterator[Path]:
     if target.exists() and not overwrite:
         raise VtbError(f"results folder {target} already exists; use --overwrite to replace "
                        f"it or --out to choose another")
+    created = [p for p in (target.parent, *target.parent.parents) if not p.exists()]
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{PARTIAL}", dir=target.parent))
     try:
@@ -41,6 +42,9 @@ def atomic_dir(target: Path, overwrite: bool = False) -> Iterator[Path]:
             os.replace(tmp, target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
+        for p in created:  # the parents made for this folder, innermost first, if still empty
+            with contextlib.suppress(OSError):
+                p.rmdir()
         raise
 
 

@@ -358,7 +358,7 @@ class Case(Spec):
                 {"at": "model.formulation"})
         if self.vehicle.model == "moving_force" and self.irregularity.type != "none":
             raise PydanticCustomError(
-                "irregularity", "irregularity.type must be 'none' for a moving_force vehicle "
+                "irregularity", "expected 'none' for a moving_force vehicle "
                 "(constant forces do not follow the rail)", {"at": "irregularity.type"})
         for x in self.output.points or []:
             if not 0 <= x <= self.bridge.span:

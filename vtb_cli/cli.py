@@ -49,8 +49,33 @@ def _main(
         "--version", callback=_version, is_eager=True, help="Print the version.")] = None,
 ) -> None:
     _state["debug"] = debug
-    logging.basicConfig(level=logging.DEBUG if debug else logging.WARNING,
-                        format="%(levelname)s %(name)s: %(message)s")
+    _EchoHandler.install(logging.DEBUG if debug else logging.WARNING, debug)
+
+
+class _EchoHandler(logging.Handler):
+    """Log records of vtb_cli on the CURRENT stderr ("warning: ..."), whatever else is set up.
+
+    ``logging.basicConfig`` would bind the stderr of the first call and do nothing when the root
+    logger already has handlers (pytest, an embedding program), hiding the guards' warnings.
+    """
+
+    def __init__(self, debug: bool) -> None:
+        super().__init__()
+        self.debug = debug
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            where = f" {record.name}" if self.debug else ""
+            typer.echo(f"{record.levelname.lower()}{where}: {record.getMessage()}", err=True)
+        except Exception:  # pragma: no cover - logging must never raise
+            self.handleError(record)
+
+    @classmethod
+    def install(cls, level: int, debug: bool) -> None:
+        for h in [h for h in logger.handlers if isinstance(h, cls)]:
+            logger.removeHandler(h)
+        logger.addHandler(cls(debug))
+        logger.setLevel(level)
 
 
 @contextlib.contextmanager
@@ -107,12 +132,18 @@ def run(
 def validate(case: CaseArg, set_: SetOpt = None) -> None:
     """Check a case file without computing anything (exit 0 if valid, 2 if not).
 
+    Runs the time-step checks that need no model; `vtb show` and `vtb run` also check the
+    step against the structure's modes.
+
     Example: vtb validate configs/paper.yaml
     """
     with _guard():
+        from .guards import check_case
         from .loader import load_case
 
         c = load_case(case, set_ or [])
+        for f in _checked(case, check_case, c):
+            logger.warning("%s: %s", case, f)
         typer.echo(f"{case}: valid case '{c.name}'")
 
 
@@ -213,6 +244,90 @@ def _stderr_console():
 def _format_table(table) -> str:
     shown = table.drop(columns=["case folder"])
     return shown.to_string(index=False, float_format=lambda v: f"{v:.4g}")
+
+
+def _checked(path: Path, check, *args):
+    """Run a guard; a refusal becomes a CaseError naming the file."""
+    try:
+        return check(*args)
+    except CaseError as e:
+        raise CaseError(e.message, file=e.file or str(path), key=e.key) from None
+
+
+@app.command()
+def show(case: CaseArg, set_: SetOpt = None) -> None:
+    """Print the resolved case (YAML, SI units) and the quantities to check before a run.
+
+    Bending frequencies, Rayleigh coefficients, vehicle eigenfrequencies, excitation frequency
+    v/l_W, crossing time, numbers of DOFs and steps, static mid-span deflection, speed parameter.
+    They follow the case as '#' comments, so the output is itself a valid case file. Exit 2 if
+    the case is invalid or the time-step guards refuse it (after printing).
+
+    Example: vtb show configs/paper.yaml --set analysis.speed_kmh=120
+    """
+    with _guard():
+        from .inspect import derive
+        from .loader import load_case
+
+        c = load_case(case, set_ or [])
+        d = _checked(case, derive, c)
+        typer.echo(_show_text(c, d))
+        for f in d.findings:
+            logger.warning("%s: %s", case, f)
+        if d.refusal:
+            raise CaseError(d.refusal, file=str(case))
+
+
+def _show_text(c, d) -> str:
+    """The resolved case as YAML, then the derived quantities as aligned comment lines."""
+    import yaml
+
+    def hz(values) -> str:
+        return ", ".join(f"{v:.4g}" for v in values) + " Hz"
+
+    rows = [
+        ("structure DOFs", f"{d.n_dof}" + (f" (+ {d.n_vehicle_dof} vehicle DOFs)"
+                                           if d.n_vehicle_dof else "")),
+        ("time steps", f"{d.n_steps} (dt = {d.dt:g} s, end_time = {d.end_time:.6g} s)"),
+        ("crossing time", f"{d.crossing_time:.4g} s (leading axle at x = 0 to last axle off)"),
+        ("bending frequencies", hz(d.bending_frequencies) + " (assembled structure)"),
+    ]
+    for name, r in d.damping.items():
+        rows.append((f"{name} alone f1, f2", hz([r.f_i, r.f_j])))
+        rows.append((f"{name} Rayleigh", f"xi = {r.xi:g}: a0 = {r.a0:.4g} 1/s, "
+                                         f"a1 = {r.a1:.4g} s"))
+    if d.vehicle_frequencies is not None:
+        rows.append(("vehicle eigenfrequencies", hz(d.vehicle_frequencies)))
+    for what, f in d.excitation.items():
+        rows.append((what.removeprefix("the ").replace(" excitation", ""), f"{f:.4g} Hz"))
+    rows += [
+        ("speed parameter alpha", f"{d.speed_parameter:.4g} (v / (2 f1 L), f1 assembled)"),
+        ("static mid-span deflection", f"{d.static_midspan:.4e} m at t = "
+                                       f"{d.static_midspan_time:.4g} s (static wheel loads)"),
+        ("modes checked against dt", hz(d.relevant_modes)),
+        ("guards", "refused (see stderr)" if d.refusal else
+         f"{len(d.findings)} warning(s) (see stderr)" if d.findings else "ok"),
+    ]
+    width = max(len(k) for k, _ in rows)
+    head = "# The resolved case (vtb show): SI units, every default filled in.\n"
+    body = yaml.safe_dump(c.model_dump(mode="json"), sort_keys=False, width=100)
+    tail = "# derived quantities\n" + "".join(f"#   {k:<{width}}  {v}\n" for k, v in rows)
+    return head + body + tail.rstrip("\n")
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema of the case file (for editor completion and validation).
+
+    Generated from the definitions the loader uses; it accepts the unit-suffixed keys too.
+
+    Example: vtb schema > case.schema.json
+    """
+    import json
+
+    from .schema import case_schema
+
+    typer.echo(json.dumps(case_schema(), indent=2))
 
 
 def main() -> None:

@@ -12,7 +12,8 @@ class CaseError(Exception):
 
     def __str__(self) -> str:
         where = ": ".join(p for p in (self.file, self.key) if p)
-        return f"{where}: {self.message}" if where else self.message
+        text = f"{where}: {self.message}" if where else self.message
+        return text.replace("\r", "\\r").replace("\n", "\\n")  # one message, one line
 
 
 class VtbError(Exception):

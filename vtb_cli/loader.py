@@ -130,12 +130,12 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
         elif isinstance(node, dict):
             if node.get(part) is None:  # a section not in the file: --set creates it
                 node[part] = {}
-            elif not isinstance(node[part], dict | list):
-                raise CaseError(f"is a value ({_show(node[part])}), not a section",
-                                file="--set", key=where)
             node = node[part]
-        else:
+        else:  # pragma: no cover - excluded below: every node entered is a dict or a list
             raise CaseError("is not a section", file="--set", key=where)
+        if not isinstance(node, dict | list):
+            raise CaseError(f"is a value ({_show(node)}), not a section", file="--set",
+                            key=where)
     last = parts[-1]
     if isinstance(node, list):
         if not _INDEX.match(last) or not -len(node) <= int(last) < len(node):
@@ -257,7 +257,7 @@ def _sentence(err: dict[str, Any]) -> tuple[str, str]:
     msg = msg.replace("input should be greater", "expected a value greater")
     msg = msg.replace("input should be less", "expected a value less")
     msg = msg.replace("input should be", "expected").replace("value error, ", "")
-    if kind in ("finite_number",) or kind.endswith("_parsing") or kind.endswith("_type") or kind in (
+    if kind == "finite_number" or kind.endswith(("_parsing", "_type")) or kind in (
         "greater_than", "greater_than_equal", "less_than", "less_than_equal", "literal_error",
         "string_pattern_mismatch", "too_short", "int_from_float",
     ):

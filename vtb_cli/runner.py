@@ -6,14 +6,19 @@ One code path for a case, whether run alone (``vtb run``) or in a sweep (``vtb s
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
+from . import guards
 from .atomic import atomic_dir
-from .build import solve
+from .build import solve, structure
 from .case import Case
+from .errors import CaseError
 from .loader import load_case
 from .results import write_run
 from .summary import PointSummary
+
+logger = logging.getLogger(__name__)
 
 
 def default_folder(case: Case) -> Path:
@@ -21,8 +26,19 @@ def default_folder(case: Case) -> Path:
 
 
 def prepare(path: Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
-    """Load, override, validate and resolve a case file (raises CaseError)."""
-    return load_case(path, list(overrides))
+    """Load, override, validate, resolve and check a case file (raises CaseError).
+
+    The numerical guards (:mod:`vtb_cli.guards`) run on the assembled structure; their warnings
+    are logged, their refusals raise CaseError naming the file.
+    """
+    case = load_case(path, list(overrides))
+    try:
+        findings = guards.check(case, structure(case))
+    except CaseError as e:
+        raise CaseError(e.message, file=e.file or str(path), key=e.key) from None
+    for f in findings:
+        logger.warning("%s: %s", path, f)
+    return case
 
 
 def execute(case: Case, folder: Path, overwrite: bool = False, plots: bool = True,

@@ -1,0 +1,19 @@
+# end_time shorter than one step
+# expect: end_time = 0.0005 s is shorter than one time step dt = 0.001 s
+# key: analysis.end_time
+# stage: guards
+vehicle:
+  model: moving_force
+  axles:
+    - {load_kN: 100, distance: 0.0}
+bridge:
+  span: 30.0
+  E_MPa: 25187
+  density: 2500
+  segments:
+    - {length: 30.0, area: 1.911, inertia: 2.563}
+  damping_ratio: 0.01
+analysis:
+  speed_kmh: 100
+  dt: 1.0e-3
+  end_time: 5.0e-4

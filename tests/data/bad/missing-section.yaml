@@ -1,0 +1,14 @@
+# a required section left out
+# expect: missing required key
+# key: analysis
+vehicle:
+  model: moving_force
+  axles:
+    - {load_kN: 100, distance: 0.0}
+bridge:
+  span: 30.0
+  E_MPa: 25187
+  density: 2500
+  segments:
+    - {length: 30.0, area: 1.911, inertia: 2.563}
+  damping_ratio: 0.01

@@ -1,0 +1,3 @@
+# a scalar at the top
+# expect: got a str
+vehicle bridge analysis

@@ -1,0 +1,17 @@
+# typo in a key
+# expect: unknown key; did you mean 'span'?
+# key: bridge.spam
+vehicle:
+  model: moving_force
+  axles:
+    - {load_kN: 100, distance: 0.0}
+bridge:
+  spam: 30.0
+  E_MPa: 25187
+  density: 2500
+  segments:
+    - {length: 30.0, area: 1.911, inertia: 2.563}
+  damping_ratio: 0.01
+analysis:
+  speed_kmh: 100
+  dt: 1.0e-3

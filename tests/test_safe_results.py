@@ -1,0 +1,142 @@
+"""Safe results (issue 4, item 3): folders appear complete or not at all, an existing one is
+replaced only with --overwrite, and case.yaml records what made the results and loads back to
+the same case."""
+
+from __future__ import annotations
+
+import datetime as dt
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from vtb_cli import __version__, runner
+from vtb_cli.cli import app
+from vtb_cli.loader import load_case
+from vtb_cli.results import FILES, case_yaml
+
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+MF = CONFIGS / "moving-force-beam.yaml"
+QUICK = ["--set", "analysis.tail=0"]  # 1.08 s of crossing, no free vibration
+
+
+def vtb(*args):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def leftovers(folder: Path) -> list[str]:
+    """Temporary folders or files left beside the results."""
+    return [p.name for p in folder.iterdir() if ".partial-" in p.name or ".old-" in p.name]
+
+
+@pytest.fixture
+def existing(tmp_path) -> Path:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("old result")
+    return out
+
+
+def test_existing_folder_is_not_overwritten(existing, monkeypatch):
+    def must_not_solve(case, *a, **k):
+        raise AssertionError("solved although the folder exists")
+
+    monkeypatch.setattr(runner, "solve", must_not_solve)
+    r = vtb("run", MF, "--out", existing)
+    assert r.exit_code == 1
+    assert r.stderr.strip() == (f"error: results folder {existing} already exists; use "
+                                f"--overwrite to replace it or --out to choose another")
+    assert [p.name for p in existing.iterdir()] == ["keep.txt"]
+    assert (existing / "keep.txt").read_text() == "old result"
+    assert leftovers(existing.parent) == []
+
+
+def test_overwrite_replaces_the_folder(existing):
+    r = vtb("run", MF, "--out", existing, "--overwrite", *QUICK)
+    assert r.exit_code == 0, r.output
+    assert sorted(p.name for p in existing.iterdir()) == sorted(FILES)
+    assert leftovers(existing.parent) == []
+
+
+def test_failed_run_leaves_no_results_folder_in_the_cwd(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(runner, "solve", _fail)
+    assert vtb("run", MF).exit_code == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def _fail(case, *a, **k):
+    raise RuntimeError("solver crashed")
+
+
+def _interrupting_write_run(real):
+    def write_run(folder, *a, **k):
+        real(folder, *a, **k)  # every file written into the temporary folder...
+        assert sorted(p.name for p in Path(folder).iterdir()) == sorted(FILES)
+        raise KeyboardInterrupt  # ... and Ctrl-C before the rename
+    return write_run
+
+
+def test_exception_during_solve_leaves_nothing(tmp_path, monkeypatch):
+    monkeypatch.setattr(runner, "solve", _fail)
+    out = tmp_path / "deep" / "er" / "out"
+    r = vtb("run", MF, "--out", out)
+    assert r.exit_code == 1 and isinstance(r.exception, RuntimeError)
+    assert list(tmp_path.iterdir()) == []  # not even the parents it made
+
+
+def test_ctrl_c_during_writing_leaves_no_partial_folder(tmp_path, monkeypatch):
+    monkeypatch.setattr(runner, "write_run", _interrupting_write_run(runner.write_run))
+    out = tmp_path / "out"
+    r = vtb("run", MF, "--out", out, *QUICK)
+    assert r.exit_code == 130
+    assert r.stderr.strip() == "interrupted; no partial results were kept"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_ctrl_c_during_overwrite_keeps_the_old_folder(existing, monkeypatch):
+    monkeypatch.setattr(runner, "write_run", _interrupting_write_run(runner.write_run))
+    r = vtb("run", MF, "--out", existing, "--overwrite", *QUICK)
+    assert r.exit_code == 130
+    assert [p.name for p in existing.iterdir()] == ["keep.txt"]
+    assert leftovers(existing.parent) == []
+
+
+def test_execute_is_atomic_without_the_cli(tmp_path, monkeypatch):
+    monkeypatch.setattr(runner, "write_run", _interrupting_write_run(runner.write_run))
+    c = load_case(MF, ["analysis.tail=0"])
+    with pytest.raises(KeyboardInterrupt):
+        runner.execute(c, tmp_path / "x", plots=True)
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------------------------------------
+# case.yaml: provenance and round trip
+
+
+@pytest.mark.parametrize("config", sorted(CONFIGS.glob("*.yaml")), ids=lambda p: p.stem)
+def test_case_yaml_loads_back_to_an_identical_case(config, tmp_path):
+    c = load_case(config)
+    path = tmp_path / "case.yaml"
+    path.write_text(case_yaml(c))
+    again = load_case(path)
+    assert again == c  # exact: floats are written with repr, SI, every default filled in
+    assert again.model_dump() == c.model_dump()
+
+
+def test_case_yaml_records_version_time_and_command(tmp_path):
+    exe = shutil.which("vtb") or pytest.skip("the vtb console script is not installed")
+    out = tmp_path / "r"
+    args = [exe, "run", str(MF), "--out", str(out), "--set", "analysis.tail=0"]
+    p = subprocess.run(args, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    text = (out / "case.yaml").read_text()
+    head = dict(re.findall(r"^# (vtb_version|time|command): (.*)$", text, re.M))
+    assert head["vtb_version"] == __version__
+    when = dt.datetime.fromisoformat(head["time"])
+    assert abs((dt.datetime.now(dt.UTC) - when).total_seconds()) < 600
+    assert head["command"] == f"vtb run {MF} --out {out} --set analysis.tail=0"
+    assert load_case(out / "case.yaml") == load_case(MF, ["analysis.tail=0"])

@@ -1,0 +1,262 @@
+"""Numerical guards: does the time step resolve what the case excites, is the run meaningful?
+
+Pure functions of a resolved :class:`~vtb_cli.case.Case` and, optionally, its assembled
+:class:`~vtb_cli.core.structure.Structure`. They return :class:`Finding` warnings and raise
+:class:`~vtb_cli.errors.CaseError` where the result would be meaningless; they never print (the
+runner logs the warnings, the CLI shows them).
+
+Glossary
+--------
+v          train speed [m/s];  dt  time step [s];  T = end_time [s]
+f_exc      excitation frequencies [Hz]: v / l_W of a harmonic irregularity (wavelength l_W), and
+           v / d_min of the axle sequence (d_min the shortest distance between axles)
+f_1        first vertical bending frequency of the assembled structure [Hz] (track and bridge
+           together, ballast included: what the wheel loads actually see)
+f_cut      3 max(f_exc), or f_1 when nothing but the passage excites the bridge [Hz]
+f_max      highest relevant mode [Hz]
+
+Which modes the output asks for
+-------------------------------
+The output records vertical displacement and acceleration; a bending mode well above every
+excitation frequency responds quasi-statically, so its dynamics need not be resolved (Newmark's
+average-acceleration rule stays stable and only lengthens its period). The *relevant* modes are
+the first bending mode and every vertical bending mode of the assembled structure with
+f <= f_cut = 3 max(f_exc). The guards then ask for
+
+* at least :data:`STEPS_ACCURATE` (20) steps per period of every f_exc and of f_max, otherwise
+  a warning;
+* at least :data:`STEPS_MEANINGFUL` (4) steps per period of every f_exc and of f_1, otherwise a
+  refusal (the excitation, or the main response, is not sampled at all);
+* end_time >= dt and a finite number of steps <= :data:`MAX_STEPS` (refusals), and a warning
+  above :data:`MANY_STEPS` steps or when end_time stops before the last axle leaves the bridge;
+* for a conditionally stable Newmark pair (gamma > 2 beta) a warning when dt exceeds the
+  stability limit Omega_crit / omega_max = 1 / (omega_max sqrt(gamma / 2 - beta)) of the highest
+  mode of the structure or the vehicle (undamped limit, conservative).
+
+:func:`check_case` needs only the case (no numpy: ``vtb validate`` runs it); :func:`check` adds
+the checks that need the structure's modes (``vtb run``, ``vtb show`` and sweeps).
+
+References
+----------
+Bathe, Finite Element Procedures, 2nd ed., section 9.4 (stability of Newmark's method).
+Fryba, Vibration of Solids and Structures under Moving Loads, 1972 (moving-load excitation).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from .case import Case, HarmonicIrregularity
+from .errors import CaseError
+
+if TYPE_CHECKING:
+    from .core.structure import Structure
+
+#: steps per period below which a warning is given (the usual rule of thumb for Newmark)
+STEPS_ACCURATE = 20
+#: steps per period below which the run is refused: the signal is barely sampled
+STEPS_MEANINGFUL = 4
+#: cut-off of the relevant modes, as a multiple of the highest excitation frequency
+CUTOFF_FACTOR = 3.0
+#: number of time steps above which a warning is given (long run, large histories)
+MANY_STEPS = 10_000_000
+#: number of time steps above which the run is refused (the histories alone need > 100 GB)
+MAX_STEPS = 1_000_000_000
+#: at most this many bending modes are computed when looking for f_max
+MAX_MODES = 64
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A warning about a case: the key it concerns and one sentence."""
+
+    key: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.key}: {self.message}"
+
+
+# ---------------------------------------------------------------------------------------------
+# quantities
+
+
+def excitation_frequencies(case: Case) -> dict[str, float]:
+    """Excitation frequencies [Hz] by name: irregularity v / l_W, axle sequence v / d_min."""
+    v = case.analysis.speed
+    out: dict[str, float] = {}
+    if isinstance(case.irregularity, HarmonicIrregularity):
+        out["the irregularity excitation v/l_W"] = v / case.irregularity.wavelength
+    d = case.vehicle.axle_distances
+    gaps = [b - a for a, b in zip(d[:-1], d[1:], strict=True) if b > a]
+    if gaps:
+        out["the axle sequence v/d_min"] = v / min(gaps)
+    return out
+
+
+def last_axle_off(case: Case) -> float:
+    """Time [s] at which the last axle leaves the loaded track (t = 0: leading axle at x = 0)."""
+    ext = (case.loaded_length - case.bridge.span) / 2
+    return (case.bridge.span + ext + case.vehicle.axle_distances[-1]) / case.analysis.speed
+
+
+def n_steps(case: Case) -> float:
+    """Number of time steps of the analysis (float: may be huge or non-finite)."""
+    ratio = case.end_time / case.analysis.dt
+    return math.ceil(ratio - 1e-9) if math.isfinite(ratio) else ratio
+
+
+def bending_frequencies(structure: Structure, n: int = 8) -> list[float]:
+    """The ``n`` lowest vertical bending frequencies [Hz] of the assembled structure.
+
+    Axial DOFs are left out (they do not couple with bending in these models and are not
+    recorded); all lines (rail and bridge of ``two_layer``) are included.
+    """
+    import numpy as np
+
+    from .core.rayleigh import lowest_frequencies
+    from .core.structure import DOF_PER_NODE, U
+
+    bend = np.flatnonzero(structure.free % DOF_PER_NODE != U)
+    K = structure.K[bend][:, bend]
+    M = structure.M[bend][:, bend]
+    n = max(1, min(n, bend.size - 1))
+    return [float(w) / (2 * math.pi) for w in lowest_frequencies(K, M, n)]
+
+
+def relevant_modes(case: Case, structure: Structure) -> tuple[list[float], float]:
+    """The relevant bending frequencies [Hz] (see the module docstring) and the cut-off f_cut."""
+    exc = excitation_frequencies(case)
+    n = 8
+    while True:
+        f = bending_frequencies(structure, n)
+        f_cut = CUTOFF_FACTOR * max(exc.values()) if exc else f[0]
+        if f[-1] > f_cut or len(f) < n or n >= MAX_MODES:
+            break
+        n *= 2
+    return [x for i, x in enumerate(f) if i == 0 or x <= f_cut], f_cut
+
+
+def highest_frequency(structure: Structure) -> float | None:
+    """Highest natural frequency [Hz] of the structure (all free DOFs), None if not found."""
+    import numpy as np
+    import scipy.linalg
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    K, M = structure.K, structure.M
+    try:
+        if K.shape[0] <= 600:
+            w2 = scipy.linalg.eigvalsh(K.toarray(), M.toarray(),
+                                       subset_by_index=[K.shape[0] - 1, K.shape[0] - 1])
+        else:
+            w2 = spla.eigsh(sp.csc_matrix(K), k=1, M=sp.csc_matrix(M), which="LA",
+                            return_eigenvectors=False, tol=1e-3)
+    except (np.linalg.LinAlgError, spla.ArpackError, spla.ArpackNoConvergence, ValueError):
+        return None
+    return math.sqrt(max(float(np.max(w2)), 0.0)) / (2 * math.pi)
+
+
+# ---------------------------------------------------------------------------------------------
+# checks
+
+
+def _steps(f: float, dt: float) -> float:
+    return 1.0 / (f * dt)
+
+
+def _dt_for(f: float, steps: int) -> str:
+    return f"{1.0 / (f * steps):.3g} s"
+
+
+def _resolve(findings: list[Finding], what: str, f: float, dt: float, refuse: bool = True,
+             warn: bool = True, note: str = "") -> None:
+    """Refuse below STEPS_MEANINGFUL, warn below STEPS_ACCURATE steps per period of ``f``."""
+    steps = _steps(f, dt)
+    if refuse and steps < STEPS_MEANINGFUL:
+        raise CaseError(
+            f"dt = {dt:g} s gives {steps:.3g} steps per period of {what} = {f:.4g} Hz{note}; at "
+            f"least {STEPS_MEANINGFUL} are needed for a meaningful result and {STEPS_ACCURATE} "
+            f"for an accurate one (dt <= {_dt_for(f, STEPS_ACCURATE)})", key="analysis.dt")
+    if warn and steps < STEPS_ACCURATE:
+        findings.append(Finding("analysis.dt", (
+            f"dt = {dt:g} s gives only {steps:.3g} steps per period of {what} = {f:.4g} Hz"
+            f"{note} (fewer than {STEPS_ACCURATE}); use dt <= {_dt_for(f, STEPS_ACCURATE)}")))
+
+
+def check_case(case: Case) -> list[Finding]:
+    """The checks that need only the case; raises CaseError where the run would be meaningless.
+
+    ``case`` must be resolved (:meth:`Case.resolved`; :func:`~vtb_cli.loader.load_case` does).
+    """
+    a = case.analysis
+    dt, T = a.dt, case.end_time
+    findings: list[Finding] = []
+    if not math.isfinite(T):
+        raise CaseError(f"the analysis would last {T} s; expected a finite end_time",
+                        key="analysis.end_time")
+    if T < dt:
+        raise CaseError(f"end_time = {T:g} s is shorter than one time step dt = {dt:g} s",
+                        key="analysis.end_time")
+    steps = n_steps(case)
+    if steps > MAX_STEPS:
+        raise CaseError(f"{T:g} s at dt = {dt:g} s would need {steps:.3g} time steps (more "
+                        f"than {MAX_STEPS:.0e}); expected a larger dt or a shorter end_time",
+                        key="analysis.dt")
+    if steps > MANY_STEPS:
+        findings.append(Finding("analysis.dt", f"{steps:.3g} time steps: a long run with large "
+                                               "result files"))
+    for what, f in excitation_frequencies(case).items():
+        _resolve(findings, what, f, dt)
+    t_off = last_axle_off(case)
+    if T < t_off * (1 - 1e-9):
+        findings.append(Finding("analysis.end_time", (
+            f"the analysis ends at {T:g} s, before the last axle leaves the bridge at "
+            f"{t_off:.4g} s; the largest response may be missed")))
+    return findings
+
+
+def check(case: Case, structure: Structure | None = None) -> list[Finding]:
+    """All the guards: :func:`check_case`, and with ``structure`` the mode-based checks."""
+    findings = check_case(case)
+    if structure is None:
+        return findings
+    a = case.analysis
+    dt = a.dt
+    modes, f_cut = relevant_modes(case, structure)
+    # f_1 refuses; the warning is about the highest relevant mode, which implies f_1's
+    _resolve(findings, "the first bending mode f_1", modes[0], dt, warn=len(modes) == 1)
+    if len(modes) > 1:
+        _resolve(findings, f"bending mode {len(modes)}", modes[-1], dt, refuse=False,
+                 note=f", the highest below the cut-off {f_cut:.3g} Hz")
+    findings += _stability(case, structure)
+    return findings
+
+
+def _stability(case: Case, structure: Structure) -> list[Finding]:
+    """Warn when a conditionally stable Newmark pair will blow up the highest mode."""
+    a = case.analysis
+    beta, gamma, dt = a.newmark_beta, a.newmark_gamma, a.dt
+    if 2 * beta >= gamma:  # unconditionally stable (with gamma >= 1/2, which the schema asks)
+        return []
+    omega_crit = 1.0 / math.sqrt(gamma / 2 - beta)  # undamped limit of omega dt
+    found = []
+    f_struct = highest_frequency(structure)
+    if f_struct is not None:
+        found.append(("the structure", f_struct))
+    if case.vehicle.model == "nine_dof":
+        from .build import vehicle
+
+        found.append(("the vehicle", float(max(vehicle(case).eigenfrequencies()))))
+    out = []
+    for what, f in found:
+        dt_crit = omega_crit / (2 * math.pi * f)
+        if dt > dt_crit:
+            out.append(Finding("analysis.newmark_beta", (
+                f"beta = {beta:g} with gamma = {gamma:g} is only conditionally stable: the "
+                f"highest mode of {what} ({f:.4g} Hz) needs dt < {dt_crit:.3g} s, dt is "
+                f"{dt:g} s; the integration will likely diverge (beta >= gamma/2, e.g. 0.25 "
+                f"with gamma 0.5, is unconditionally stable)")))
+    return out

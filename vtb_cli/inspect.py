@@ -1,0 +1,133 @@
+"""Derived quantities an engineer checks before running a case (``vtb show``); no printing.
+
+Glossary
+--------
+v           train speed [m/s];  L  span [m];  dt  time step [s]
+f_1         first vertical bending frequency of the assembled structure [Hz]
+alpha       speed parameter v / (2 f_1 L) [-] (Fryba 1972): the passage's forcing frequency
+            v / (2 L) over f_1; small alpha (below ~0.1) means a nearly quasi-static crossing
+a0, a1      Rayleigh coefficients [1/s], [s] of each component, fitted to the component's own
+            first two bending frequencies f_i, f_j (MODEL.md section 1; core.structure)
+G           influence vector of the mid-span deflection, K G = S^T (one solve, by reciprocity)
+F_s(t)      consistent nodal loads of the static wheel loads at the positions of time t
+
+The static mid-span deflection is max_t F_s(t)^T G on the analysis time grid: the quasi-static
+response to the static wheel loads (for a single force P on a uniform simply supported beam it
+is P L^3 / (48 EI)); with the same grid as the run, it equals the run's quasi-static maximum at
+mid-span. Beyond :data:`MAX_POSITIONS` steps a uniform grid of that many positions is used.
+
+References
+----------
+L. Fryba, Vibration of Solids and Structures under Moving Loads, Noordhoff, 1972, ch. 1.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from . import guards
+from .case import Case
+
+#: largest number of load positions used for the static deflection
+MAX_POSITIONS = 200_000
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Rayleigh pair of one component and the two frequencies it was fitted to."""
+
+    xi: float  # [-]
+    f_i: float  # first bending frequency of the component alone [Hz]
+    f_j: float  # second bending frequency of the component alone [Hz]
+    a0: float  # [1/s]
+    a1: float  # [s]
+
+
+@dataclass(frozen=True)
+class Derived:
+    """What ``vtb show`` reports besides the resolved case (SI units)."""
+
+    n_dof: int  # free DOFs of the structure
+    n_vehicle_dof: int  # DOFs of the vehicle (9 for nine_dof, 0 for moving forces)
+    n_steps: int  # time steps
+    dt: float  # [s]
+    end_time: float  # [s]
+    crossing_time: float  # from t = 0 (leading axle at x = 0) to the last axle off the track [s]
+    bending_frequencies: list[float]  # lowest bending frequencies, assembled structure [Hz]
+    damping: dict[str, Damping]  # per component: bridge (and rail)
+    vehicle_frequencies: list[float] | None  # undamped eigenfrequencies of the vehicle [Hz]
+    excitation: dict[str, float]  # excitation frequencies by name [Hz]
+    speed_parameter: float  # alpha = v / (2 f_1 L) [-]
+    static_midspan: float  # max quasi-static mid-span deflection, down + [m]
+    static_midspan_time: float  # time of that maximum [s]
+    relevant_modes: list[float] = field(default_factory=list)  # modes the guards check [Hz]
+    findings: list[guards.Finding] = field(default_factory=list)  # guard warnings
+    refusal: str | None = None  # why the guards refuse to run the case, if they do
+
+
+def static_midspan(case: Case, structure) -> tuple[float, float]:
+    """Max quasi-static mid-span deflection [m] (down +) under the static wheel loads, and its
+    time [s]: one solve K G = S^T, then F_s(t)^T G over the time grid (no integration)."""
+    import numpy as np
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    from .build import analysis, vehicle
+    from .core.simulate import load_matrix
+
+    a = analysis(case)
+    t = a.t if guards.n_steps(case) < MAX_POSITIONS else np.linspace(0.0, a.t_end, MAX_POSITIONS)
+    S = structure.output_matrix("bridge", np.array([case.bridge.span / 2]))
+    G = spla.splu(sp.csc_matrix(structure.K)).solve(np.ascontiguousarray(S.T.toarray()))
+    veh = vehicle(case)
+    W = np.broadcast_to(veh.static_wheel_loads(), (t.size, veh.wheels.d.size))
+    Fs = load_matrix(structure, t, case.analysis.speed, veh.wheels.d, W)
+    u = np.asarray(Fs.T @ G).ravel()
+    k = int(np.argmax(u))
+    return float(u[k]), float(t[k])
+
+
+def derive(case: Case) -> Derived:
+    """The derived quantities of a resolved case (builds the structure; no time integration)."""
+    from .build import structure, vehicle
+    from .errors import CaseError
+
+    st = structure(case)
+    f = guards.bending_frequencies(st, 4)
+    v, L = case.analysis.speed, case.bridge.span
+    damping = {
+        name: Damping(xi=r.xi, f_i=r.omega_i / (2 * math.pi), f_j=r.omega_j / (2 * math.pi),
+                      a0=r.a0, a1=r.a1)
+        for name, r in st.rayleigh.items()
+    }
+    veh_f = None
+    if case.vehicle.model == "nine_dof":
+        veh_f = [float(x) for x in vehicle(case).eigenfrequencies()]
+    findings: list[guards.Finding] = []
+    refusal = None
+    try:
+        findings = guards.check(case, st)
+    except CaseError as e:
+        if not math.isfinite(guards.n_steps(case)):
+            raise  # nothing below can be computed
+        refusal = str(e)
+    u_s, t_s = static_midspan(case, st)
+    return Derived(
+        n_dof=st.n_dof,
+        n_vehicle_dof=9 if veh_f is not None else 0,
+        n_steps=int(guards.n_steps(case)),
+        dt=case.analysis.dt,
+        end_time=case.end_time,
+        crossing_time=guards.last_axle_off(case),
+        bending_frequencies=f,
+        damping=damping,
+        vehicle_frequencies=veh_f,
+        excitation=guards.excitation_frequencies(case),
+        speed_parameter=v / (2 * f[0] * L),
+        static_midspan=u_s,
+        static_midspan_time=t_s,
+        relevant_modes=guards.relevant_modes(case, st)[0],
+        findings=findings,
+        refusal=refusal,
+    )
