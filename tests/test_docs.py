@@ -1,6 +1,7 @@
 """The documentation generated from the schema is committed and current."""
 
 from conftest import ROOT
+
 from vtb_cli.docgen import render
 
 

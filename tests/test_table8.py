@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-
 from conftest import CONFIGS, DATA
+
 from vtb_cli.sweep import PRESETS, Sweep, parse_values, run_sweep
 
 G = 9.81

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import sys
 from pathlib import Path
 from typing import Annotated
 
@@ -62,9 +61,14 @@ class _EchoHandler(logging.Handler):
     def __init__(self, debug: bool) -> None:
         super().__init__()
         self.debug = debug
+        self.seen: set[str] = set()  # a sweep checks every case: say each warning once
 
     def emit(self, record: logging.LogRecord) -> None:
         try:
+            text = record.getMessage()
+            if text in self.seen and not self.debug:
+                return
+            self.seen.add(text)
             where = f" {record.name}" if self.debug else ""
             typer.echo(f"{record.levelname.lower()}{where}: {record.getMessage()}", err=True)
         except Exception:  # pragma: no cover - logging must never raise
@@ -188,7 +192,7 @@ def sweep(
     ballast.vertical_stiffness_kN_per_m2 --values 1e4,6e4 --jobs 2
     """
     with _guard():
-        from .sweep import PRESETS, Sweep, parse_values, run_sweep
+        from .sweep import PRESETS, Sweep, parse_values
 
         params, vals = list(param or []), list(values or [])
         if preset is not None:

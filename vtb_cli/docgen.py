@@ -1,4 +1,6 @@
-"""Generate docs/case-file.md from the case schema: ``python -m vtb_cli.docgen > docs/case-file.md``.
+"""Generate docs/case-file.md from the case schema.
+
+``python -m vtb_cli.docgen > docs/case-file.md``.
 
 The schema is the documentation: a test checks that the committed file is up to date.
 """

@@ -7,6 +7,7 @@ expected.
 from __future__ import annotations
 
 import datetime
+import copy
 import difflib
 import re
 import typing
@@ -330,10 +331,15 @@ def validate(data: dict[str, Any], file: str) -> Case:
         raise CaseError(message, file=file, key=key or None) from None
 
 
-def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
-    """Load, override, validate and resolve a case file."""
+def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (),
+              data: dict[str, Any] | None = None) -> Case:
+    """Load, override, validate and resolve a case file.
+
+    ``data``: the file's raw mapping if the caller already read it (a sweep reads the base case
+    once); it is copied, not modified.
+    """
     path = Path(path)
-    data = read_mapping(path)
+    data = read_mapping(path) if data is None else copy.deepcopy(data)
     for assignment in overrides:
         apply_override(data, assignment)
     return validate(data, str(path)).resolved(path.stem)

@@ -44,7 +44,7 @@ def summary_frame(rows: list[PointSummary]):
 def provenance() -> dict[str, str]:
     return {
         "vtb_version": __version__,
-        "time": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "time": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "command": shlex.join(["vtb", *sys.argv[1:]]) if sys.argv else "",
     }
 

@@ -25,13 +25,14 @@ def default_folder(case: Case) -> Path:
     return Path("results") / (case.name or "case")
 
 
-def prepare(path: Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
+def prepare(path: Path, overrides: list[str] | tuple[str, ...] = (),
+            data: dict | None = None) -> Case:
     """Load, override, validate, resolve and check a case file (raises CaseError).
 
-    The numerical guards (:mod:`vtb_cli.guards`) run on the assembled structure; their warnings
+    ``data``: the file's raw mapping, if already read. The numerical guards (:mod:`vtb_cli.guards`) run on the assembled structure; their warnings
     are logged, their refusals raise CaseError naming the file.
     """
-    case = load_case(path, list(overrides))
+    case = load_case(path, list(overrides), data=data)
     try:
         findings = guards.check(case, structure(case))
     except CaseError as e:

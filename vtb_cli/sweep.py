@@ -128,15 +128,20 @@ class Sweep:
 
     def definition(self) -> dict[str, Any]:
         return {"base": str(self.base), "overrides": self.overrides,
-                "parameters": [{"key": k, "values": v} for k, v in zip(self.keys, self.values)]}
+                "parameters": [{"key": k, "values": v}
+                               for k, v in zip(self.keys, self.values, strict=True)]}
 
     def jobs(self) -> list[Job]:
         """Every case of the grid, validated up front (a bad value fails before any run)."""
+        from .loader import read_mapping
+
         out = []
+        data = read_mapping(Path(self.base))
         for combo in itertools.product(*self.values):
-            sets = [f"{k}={_fmt(v)}" for k, v in zip(self.keys, combo)]
-            case = prepare(self.base, [*self.overrides, *sets])
-            label = ",".join(f"{k.split('.')[-1]}={_fmt(v)}" for k, v in zip(self.keys, combo))
+            sets = [f"{k}={_fmt(v)}" for k, v in zip(self.keys, combo, strict=True)]
+            case = prepare(self.base, [*self.overrides, *sets], data=data)
+            label = ",".join(f"{k.split('.')[-1]}={_fmt(v)}"
+                             for k, v in zip(self.keys, combo, strict=True))
             case = case.model_copy(update={"name": f"{case.name}-{label}"})
             out.append(Job(tuple(combo), case, case_hash(case), label))
         return out
@@ -295,7 +300,8 @@ def tabulate(sweep: Sweep, jobs: Sequence[Job], rows: dict[str, dict[str, float]
     recs = []
     for job in jobs:
         r = rows[job.digest]
-        rec: dict[str, Any] = {column_name(k): v for k, v in zip(sweep.keys, job.values)}
+        rec: dict[str, Any] = {column_name(k): v
+                               for k, v in zip(sweep.keys, job.values, strict=True)}
         rec[TABLE_COLUMNS[0]] = r["max_displacement"]
         rec[TABLE_COLUMNS[1]] = r["time_of_max"]
         rec[TABLE_COLUMNS[3]] = r["max_abs_acceleration"]
@@ -323,7 +329,7 @@ def write_outputs(sweep: Sweep, jobs: Sequence[Job], table, root: Path) -> None:
     for i in pick:
         job = jobs[int(i)]
         t, u = _midspan_history(job.folder(root))
-        label = ", ".join(value_label(k, v) for k, v in zip(sweep.keys, job.values))
+        label = ", ".join(value_label(k, v) for k, v in zip(sweep.keys, job.values, strict=True))
         curves.append((label, t, u))
     suffix = "" if len(pick) == len(jobs) else f" ({len(pick)} of {len(jobs)} cases)"
     P.save(P.overlay(curves, title + suffix), _tmp_png(root, "histories.png"))

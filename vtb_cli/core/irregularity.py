@@ -25,7 +25,9 @@ import numpy as np
 class Profile(Protocol):
     """A vertical profile of each rail: r(x), r'(x), r''(x) for rail index 0 (left) or 1 (right)."""
 
-    def evaluate(self, x: np.ndarray, rail: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def evaluate(
+        self, x: np.ndarray, rail: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         ...
 
 

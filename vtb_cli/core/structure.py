@@ -189,7 +189,9 @@ def _line_free(line: Line, pinned_nodes: list[int], axial_fixed_node: int) -> np
     return np.array([d for d in all_dofs if d not in fixed], dtype=np.int64)
 
 
-def _component_rayleigh(name: str, x, EA, EI, m, xi) -> tuple[Rayleigh, sp.csr_matrix, sp.csr_matrix]:
+def _component_rayleigh(
+    name: str, x, EA, EI, m, xi
+) -> tuple[Rayleigh, sp.csr_matrix, sp.csr_matrix]:
     """Bare component matrices on its own line and its Rayleigh pair (simply supported ends)."""
     n = DOF_PER_NODE * x.size
     L = np.diff(x)
