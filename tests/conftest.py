@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
+import vtb_cli._process
+
+vtb_cli._process.tune()  # as the vtb command does (one BLAS thread), before numpy is imported
+
+import pytest  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"

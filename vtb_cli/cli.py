@@ -13,8 +13,10 @@ from typing import Annotated
 
 import typer
 
-from . import __version__
+from . import __version__, _process
 from .errors import CaseError, VtbError
+
+_process.tune()  # before anything imports numpy: one BLAS thread, allocator kept warm
 
 app = typer.Typer(
     name="vtb",

@@ -6,8 +6,8 @@ expected.
 
 from __future__ import annotations
 
-import datetime
 import copy
+import datetime
 import difflib
 import re
 import typing

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 
 import numpy as np
@@ -10,12 +11,16 @@ from .core.simulate import Response
 
 
 def _figure():
-    import matplotlib
+    """A Figure and its Axes, without pyplot (no GUI backend, nothing to close).
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Fixed margins instead of a layout engine: ``layout="constrained"`` measured 80 ms per saved
+    figure here, a tenth of ``vtb run`` (benchmarks/README.md).
+    """
+    from matplotlib.figure import Figure
 
-    return plt.subplots(figsize=(8, 4.5), layout="constrained")
+    fig = Figure(figsize=(8, 4.5))
+    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.12, top=0.92)
+    return fig, fig.add_subplot()
 
 
 def displacement(r: Response, title: str):
@@ -80,10 +85,9 @@ def maxima(x: np.ndarray, y: np.ndarray, xlabel: str, title: str, log_x: bool = 
 
 
 def save(fig, path) -> None:
-    import matplotlib.pyplot as plt
-
     fig.savefig(path, dpi=120)
-    plt.close(fig)
+    if "matplotlib.pyplot" in sys.modules:  # a figure made through pyplot is released too
+        sys.modules["matplotlib.pyplot"].close(fig)
 
 
 def maxima_grid(jobs, keys, y, xlabel: str, value_label, title: str, log_x: bool = False):

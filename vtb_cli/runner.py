@@ -29,8 +29,9 @@ def prepare(path: Path, overrides: list[str] | tuple[str, ...] = (),
             data: dict | None = None) -> Case:
     """Load, override, validate, resolve and check a case file (raises CaseError).
 
-    ``data``: the file's raw mapping, if already read. The numerical guards (:mod:`vtb_cli.guards`) run on the assembled structure; their warnings
-    are logged, their refusals raise CaseError naming the file.
+    ``data``: the file's raw mapping, if already read. The numerical guards
+    (:mod:`vtb_cli.guards`) run on the assembled structure; their warnings are logged, their
+    refusals raise CaseError naming the file.
     """
     case = load_case(path, list(overrides), data=data)
     try:

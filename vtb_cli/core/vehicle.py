@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import newmark
+from . import fast
 from .irregularity import Profile, Smooth, wheel_inputs
 
 N_DOF = 9
@@ -152,16 +152,17 @@ class NineDofVehicle:
     # --- response ----------------------------------------------------------------------------
     def contact_forces(
         self, t: np.ndarray, speed: float, profile: Profile, beta: float = 0.25,
-        gamma: float = 0.5,
+        gamma: float = 0.5, integrator=None,
     ) -> np.ndarray:
         """Wheel-rail contact forces R_j(t) [N], shape (n_t, 8), on a rigid track.
 
         The vehicle starts at rest in static equilibrium at t = 0 (q measured from it) and is
-        integrated with Newmark on the same uniform time grid ``t``.
+        integrated with Newmark on the same uniform time grid ``t`` (``integrator`` as in
+        :meth:`response`).
         """
         wh = self.wheels
         w, wd, wdd = wheel_inputs(profile, t, speed, wh.d, wh.rail)
-        q, qd = self.response(t, w, wd, beta, gamma)
+        q, qd = self.response(t, w, wd, beta, gamma, integrator)
         _, Lp = self._rows()
         dP = q @ Lp.T - w
         dPd = qd @ Lp.T - wd
@@ -170,13 +171,19 @@ class NineDofVehicle:
             R = R - self.wheel_mass * wdd
         return R
 
-    def response(self, t, w, wd, beta=0.25, gamma=0.5) -> tuple[np.ndarray, np.ndarray]:
-        """Vehicle DOFs q and q' (n_t, 9) under prescribed wheel motions w, w' (n_t, 8)."""
+    def response(self, t, w, wd, beta=0.25, gamma=0.5,
+                 integrator=None) -> tuple[np.ndarray, np.ndarray]:
+        """Vehicle DOFs q and q' (n_t, 9) under prescribed wheel motions w, w' (n_t, 8).
+
+        ``integrator`` has the signature of :func:`vtb_cli.core.newmark.integrate`; default
+        :func:`vtb_cli.core.fast.integrate` (the same recurrence, evaluated modally).
+        """
+        integrate = integrator or fast.integrate
         M, C, K = self.matrices()
         _, Lp = self._rows()
         F = (self.primary.k * w + self.primary.c * wd) @ Lp
         dt = float(t[1] - t[0])
-        h = newmark.integrate(M, C, K, F, t.size - 1, dt, beta, gamma)
+        h = integrate(M, C, K, F, t.size - 1, dt, beta, gamma)
         return h.u, h.v
 
 
@@ -196,5 +203,6 @@ class MovingForces:
     def static_wheel_loads(self) -> np.ndarray:
         return np.asarray(self.loads, dtype=float)
 
-    def contact_forces(self, t, speed, profile: Profile = Smooth(), beta=0.25, gamma=0.5):
+    def contact_forces(self, t, speed, profile: Profile = Smooth(), beta=0.25, gamma=0.5,
+                       integrator=None):
         return np.broadcast_to(self.static_wheel_loads(), (t.size, self.loads.size)).copy()

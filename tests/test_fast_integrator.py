@@ -1,0 +1,310 @@
+"""The fast integrator (vtb_cli.core.fast) against the reference Newmark (vtb_cli.core.newmark).
+
+Both evaluate the same recurrence; they differ only in the order of floating-point operations, so
+they must agree to rounding, amplified by the conditioning of the problem.
+
+Glossary
+--------
+M, C, K     mass [kg], damping [N s/m], stiffness [N/m]
+F           load, dense (n_t, n) or sparse (n, n_t) [N]
+S           output operator (n_out, n)
+u, v, a     outputs S u [m], S v [m/s], S a [m/s^2]
+rel         max |fast - reference| / max |reference| over all steps and outputs
+
+Tolerances (relative to the peak of each history)
+-------------------------------------------------
+U_RTOL = 1e-9 for u and v: measured 1e-12 (winkler) to 4e-11 (two_layer); for scale, the
+    reference itself moves by 1e-11 to 1e-10 when K is perturbed by one unit in the last place.
+A_RTOL = 1e-8 for a: measured up to 2e-10; the acceleration is the output most sensitive to
+    rounding (errors in the stiffest modes enter it multiplied by ~4/dt^2).
+SDOF_RTOL = 1e-11 for u and v: one lightly damped mode over 2000 steps; rounding in the phase
+    accumulates about like n_steps * eps (measured up to 1.2e-12).
+SDOF_A_RTOL = 1e-10 for a: the reference's own a_{k+1} = c0 (u_{k+1} - u_k) - ... cancels terms
+    of size c0 |u| = 4 |u| / dt^2, a rounding of ~eps c0 max|u| / max|a| = 1e-10 (the banded loop,
+    the same recurrence, differs from the reference by 1.4e-11).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from vtb_cli.core import fast, newmark
+from vtb_cli.core import structure as st
+from vtb_cli.core import vehicle as veh
+from vtb_cli.core.simulate import load_matrix
+
+ROOT = Path(__file__).resolve().parents[1]
+U_RTOL = 1e-9
+A_RTOL = 1e-8
+SDOF_RTOL = 1e-11
+SDOF_A_RTOL = 1e-10
+
+FAST = {"integrate": fast.integrate, "modal": fast.modal, "stepwise": fast.stepwise}
+VARIANTS = {  # (beta, gamma)
+    "average": (0.25, 0.5),
+    "damped": (0.3025, 0.6),  # gamma > 1/2 with beta = (gamma + 1/2)^2 / 4: numerical damping
+}
+
+
+def rel(x: np.ndarray, ref: np.ndarray) -> float:
+    scale = np.abs(ref).max()
+    return float(np.abs(x - ref).max() / scale) if scale > 0 else float(np.abs(x).max())
+
+
+def assert_same(h: newmark.History, ref: newmark.History, u_rtol=U_RTOL, a_rtol=A_RTOL):
+    assert h.u.shape == ref.u.shape
+    assert rel(h.u, ref.u) < u_rtol, f"u: {rel(h.u, ref.u):.3g}"
+    assert rel(h.v, ref.v) < u_rtol, f"v: {rel(h.v, ref.v):.3g}"
+    assert rel(h.a, ref.a) < a_rtol, f"a: {rel(h.a, ref.a):.3g}"
+
+
+# ---------------------------------------------------------------------------------------------
+# SDOF
+
+
+def sdof(n_steps=2000, dt=1e-3):
+    m, k, xi = 2.0, 800.0, 0.03  # omega = 20 rad/s
+    c = 2 * xi * np.sqrt(k * m)
+    t = np.arange(n_steps + 1) * dt
+    F = (100.0 * np.sin(7.0 * t) + 50.0 * (t > 0.5))[:, None]  # harmonic + step, dense (n_t, 1)
+    return np.array([[m]]), np.array([[c]]), np.array([[k]]), F, n_steps, dt
+
+
+@pytest.mark.parametrize("name", FAST)
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("start", ["rest", "moving"])
+def test_sdof(name, variant, start):
+    M, C, K, F, n, dt = sdof()
+    beta, gamma = VARIANTS[variant]
+    kw = dict(u0=np.array([0.01]), v0=np.array([-0.3])) if start == "moving" else {}
+    ref = newmark.integrate(M, C, K, F, n, dt, beta, gamma, **kw)
+    h = FAST[name](M, C, K, F, n, dt, beta, gamma, **kw)
+    assert_same(h, ref, SDOF_RTOL, SDOF_A_RTOL)
+
+
+def test_sdof_overdamped_real_modes():
+    """xi > 1: the step map has real eigenvalues only (the real branch of the modal path)."""
+    M, C, K, F, n, dt = sdof()
+    C = C * 50
+    ref = newmark.integrate(M, C, K, F, n, dt, u0=np.array([0.01]))
+    assert_same(fast.modal(M, C, K, F, n, dt, u0=np.array([0.01])), ref, SDOF_RTOL,
+                SDOF_A_RTOL)
+
+
+def test_sdof_linear_acceleration_and_long_run():
+    """beta = 1/6 (stable here: dt omega = 0.02) over 20000 steps: many time blocks; 10x the
+    steps, 10x the SDOF tolerance."""
+    M, C, K, F, n, dt = sdof(n_steps=20000)
+    ref = newmark.integrate(M, C, K, F, n, dt, 1 / 6, 0.5)
+    assert_same(fast.modal(M, C, K, F, n, dt, 1 / 6, 0.5), ref, 10 * SDOF_RTOL, 10 * SDOF_A_RTOL)
+
+
+# ---------------------------------------------------------------------------------------------
+# the paper's structure under moving loads
+
+
+def paper_structure(formulation: str) -> st.Structure:
+    """Table 5 bridge (30 x 1 m elements), two rails, ballast 6e4 kN/m^2 (configs/paper.yaml)."""
+    lengths = np.array([3.0, 24.0, 3.0])
+    A = np.array([2.822, 1.911, 2.822])
+    I = np.array([2.948, 2.563, 2.948])
+    x, seg = st.mesh_segments(lengths, 1.0)
+    E = 25187e6
+    bridge = st.BeamSection(x=x, EA=E * A[seg], EI=E * I[seg], m=2500 * A[seg], xi=0.01)
+    rail = st.RailSection(EA=2 * 210e9 * 8.63e-3, EI=2 * 210e9 * 3.95e-5,
+                          m=2 * 7850 * 8.63e-3, xi=0.005)
+    ballast = st.Ballast(k_v=6e7, k_h=6e7, c_v=5e4, c_h=5e4)
+    if formulation == "winkler":
+        return st.build_winkler(bridge, rail, ballast)
+    return st.build_two_layer(bridge, rail, ballast)
+
+
+def moving_load_problem(formulation: str, n_steps=1500, dt=1e-3, speed=50 / 3.6):
+    s = paper_structure(formulation)
+    t = np.arange(n_steps + 1) * dt
+    d = np.array([0.0, 3.0, 15.0, 18.0])
+    P = 1e5 * (1 + 0.1 * np.sin(2 * np.pi * speed * t[:, None]))  # wheel forces with a ripple
+    P = np.broadcast_to(P, (t.size, d.size))
+    F = load_matrix(s, t, speed, d, P)
+    S = s.output_matrix("bridge", np.array([7.5, 15.0]))
+    return s, F, S, n_steps, dt
+
+
+@pytest.mark.parametrize("name", FAST)
+@pytest.mark.parametrize("formulation", ["winkler", "two_layer"])
+def test_paper_structure_moving_loads(name, formulation):
+    s, F, S, n, dt = moving_load_problem(formulation)
+    u0 = spla.splu(sp.csc_matrix(s.K)).solve(F[:, [0]].toarray().ravel())  # as simulate does
+    ref = newmark.integrate(s.M, s.C, s.K, F, n, dt, u0=u0, S=S)
+    assert_same(FAST[name](s.M, s.C, s.K, F, n, dt, u0=u0, S=S), ref)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("formulation", ["winkler", "two_layer"])
+def test_paper_structure_initial_state_and_variants(variant, formulation):
+    """Nonzero u0 and v0 on every DOF, and gamma > 1/2."""
+    s, F, S, n, dt = moving_load_problem(formulation, n_steps=800)
+    beta, gamma = VARIANTS[variant]
+    rng = np.random.default_rng(5)
+    u0 = 1e-4 * rng.standard_normal(s.n_dof)
+    v0 = 1e-3 * rng.standard_normal(s.n_dof)
+    ref = newmark.integrate(s.M, s.C, s.K, F, n, dt, beta, gamma, u0=u0, v0=v0, S=S)
+    assert_same(fast.integrate(s.M, s.C, s.K, F, n, dt, beta, gamma, u0=u0, v0=v0, S=S), ref)
+
+
+def test_all_dofs_and_unloaded_component():
+    """S = None (every DOF): the axial DOFs, never loaded, come out exactly zero as in the
+    reference; the dense (n_t, n) layout of F gives the same as the sparse one."""
+    s, F, _, n, dt = moving_load_problem("winkler", n_steps=300)
+    ref = newmark.integrate(s.M, s.C, s.K, F, n, dt)
+    h = fast.integrate(s.M, s.C, s.K, F.T.toarray(), n, dt)
+    axial = (s.free % st.DOF_PER_NODE) == st.U
+    assert np.all(ref.u[:, axial] == 0) and np.all(h.u[:, axial] == 0)
+    assert_same(h, ref)
+
+
+def test_unstable_raises_like_reference():
+    """Linear acceleration (beta = 1/6) is unstable on this structure (MODEL.md section 5): the
+    fast path detects |lambda| > 1 and hands over to the step loop, which raises the same error
+    at the same step as the reference."""
+    s, F, S, n, dt = moving_load_problem("winkler", n_steps=600)
+    with pytest.raises(newmark.IntegrationError) as ref:
+        newmark.integrate(s.M, s.C, s.K, F, n, dt, 1 / 6, 0.5, S=S)
+    with pytest.raises(newmark.IntegrationError) as got:
+        fast.integrate(s.M, s.C, s.K, F, n, dt, 1 / 6, 0.5, S=S)
+    assert got.value.step == ref.value.step
+
+
+# ---------------------------------------------------------------------------------------------
+# the vehicle
+
+
+def paper_vehicle(wheel_inertia=False) -> veh.NineDofVehicle:
+    """configs/paper.yaml's vehicle (Table 1-3)."""
+    return veh.NineDofVehicle(
+        car_body=veh.Body(44420, 57925.731, 1816726.269),
+        front_bogie=veh.Body(14000, 11150.037, 26469.468),
+        rear_bogie=veh.Body(14000, 11150.037, 26469.468),
+        wheel_mass=750, primary=veh.Suspension(1606.09e3, 31.152e3),
+        secondary=veh.Suspension(429.51e3, 17.089e3), a=7.5, b=1.5, c=0.8,
+        wheel_inertia=wheel_inertia,
+    )
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_vehicle_response(variant):
+    """9 DOF, dense M, C, K and dense (n_t, 9) force: q and q' of the reference."""
+    from vtb_cli.core.irregularity import Harmonic, wheel_inputs
+
+    vehicle = paper_vehicle()
+    beta, gamma = VARIANTS[variant]
+    t = np.arange(4001) * 1e-3
+    wh = vehicle.wheels
+    # unequal rails and a phase: roll and pitch are excited too
+    profile = Harmonic(amplitude=(0.01, 0.006), wavelength=1.3, phase=0.4)
+    w, wd, _ = wheel_inputs(profile, t, 50 / 3.6, wh.d, wh.rail)
+    q, qd = vehicle.response(t, w, wd, beta, gamma)
+    q_ref, qd_ref = vehicle.response(t, w, wd, beta, gamma, integrator=newmark.integrate)
+    assert rel(q, q_ref) < U_RTOL
+    assert rel(qd, qd_ref) < U_RTOL
+
+
+# ---------------------------------------------------------------------------------------------
+# the whole paper case
+
+
+@pytest.mark.parametrize("overrides", [[], ["model.formulation=two_layer"]],
+                         ids=["winkler", "two_layer"])
+def test_paper_case_solve(overrides):
+    """build.solve(configs/paper.yaml): the default (fast) path against the reference
+    everywhere (vehicle and bridge)."""
+    from vtb_cli.build import solve
+    from vtb_cli.loader import load_case
+
+    case = load_case(ROOT / "configs" / "paper.yaml", overrides)
+    r = solve(case)
+    ref = solve(case, integrator=newmark.integrate)
+    assert rel(r.wheel_forces, ref.wheel_forces) < U_RTOL
+    assert rel(r.u, ref.u) < U_RTOL
+    assert rel(r.v, ref.v) < U_RTOL
+    assert rel(r.a, ref.a) < A_RTOL
+    np.testing.assert_allclose(r.static, ref.static, rtol=0, atol=0)  # same code path
+
+
+# ---------------------------------------------------------------------------------------------
+# the large-system path
+
+
+def long_winkler_beam(n_el: int = 3000) -> st.Structure:
+    """A 3 km composite beam of 1 m elements on ballast (Winkler), 9000 DOFs."""
+    x = np.linspace(0.0, float(n_el), n_el + 1)
+    one = np.ones(n_el)
+    E = 25187e6
+    bridge = st.BeamSection(x=x, EA=E * 1.911 * one, EI=E * 2.563 * one, m=2500 * 1.911 * one,
+                            xi=0.01)
+    rail = st.RailSection(EA=2 * 210e9 * 8.63e-3, EI=2 * 210e9 * 3.95e-5,
+                          m=2 * 7850 * 8.63e-3, xi=0.005)
+    return st.build_winkler(bridge, rail, st.Ballast(k_v=6e7, k_h=6e7, c_v=5e4, c_h=5e4))
+
+
+@pytest.mark.parametrize("start", ["rest", "moving"])
+def test_large_system_stepwise(start):
+    """9000 DOFs, 300 steps: the cost model picks the banded step loop; same as reference."""
+    s = long_winkler_beam()
+    n, dt, speed = 300, 1e-3, 100.0
+    t = np.arange(n + 1) * dt
+    F = load_matrix(s, t, speed, np.array([0.0, 3.0]), np.full((t.size, 2), 1e5))
+    S = s.output_matrix("bridge", np.array([0.5, 5.0, 10.0]))
+    kw = {}
+    if start == "moving":
+        rng = np.random.default_rng(2)
+        kw = dict(u0=1e-4 * rng.standard_normal(s.n_dof), v0=1e-3 * rng.standard_normal(s.n_dof))
+    assert fast._choose(abs(s.M) + abs(s.C) + abs(s.K), F.nnz / t.size, n) == "stepwise"
+    ref = newmark.integrate(s.M, s.C, s.K, F, n, dt, S=S, **kw)
+    # the rest case's a starts from exact zeros and is tiny for the first steps: 1e-7 (measured
+    # 2e-8; the same two loops with the DOFs merely renumbered differ by as much)
+    assert_same(fast.integrate(s.M, s.C, s.K, F, n, dt, S=S, **kw), ref, U_RTOL, 1e-7)
+
+
+# ---------------------------------------------------------------------------------------------
+# classical damping: the real-mode path
+
+
+@pytest.mark.parametrize("damping", ["none", "rayleigh"])
+def test_classical_damping(damping):
+    """A uniform simply supported beam (the OpenSees benchmark's), undamped or with one global
+    Rayleigh pair: C = a0 M + a1 K is recognised and solved through the real modes of (K, M)."""
+    n_el = 30
+    x = np.linspace(0.0, 30.0, n_el + 1)
+    one = np.ones(n_el)
+    xi = 0.0 if damping == "none" else 0.02
+    s = st.build_winkler(st.BeamSection(x=x, EA=25187e6 * 1.911 * one, EI=25187e6 * 2.563 * one,
+                                        m=2500 * 1.911 * one, xi=xi))
+    M, C, K = s.M.toarray(), s.C.toarray(), s.K.toarray()
+    assert fast._rayleigh_like(M, C, K)
+    n, dt, speed = 1500, 1e-3, 30.0
+    t = np.arange(n + 1) * dt
+    F = load_matrix(s, t, speed, np.array([0.0]), np.full((t.size, 1), 1e5))
+    S = s.output_matrix("bridge", np.array([15.0, 7.5]))
+    rng = np.random.default_rng(3)
+    u0, v0 = 1e-4 * rng.standard_normal(s.n_dof), 1e-3 * rng.standard_normal(s.n_dof)
+    ref = newmark.integrate(s.M, s.C, s.K, F, n, dt, u0=u0, v0=v0, S=S)
+    assert_same(fast.modal(s.M, s.C, s.K, F, n, dt, u0=u0, v0=v0, S=S), ref)
+
+
+@pytest.mark.parametrize("name", FAST)
+@pytest.mark.parametrize("n_steps", [0, 1, 7])
+def test_few_steps(name, n_steps):
+    """Edge cases of the time blocks: no step, one step, fewer steps than a scan block."""
+    M = np.diag([2.0, 1.0])
+    K = np.array([[800.0, -100.0], [-100.0, 300.0]])
+    C = np.array([[3.0, 1.0], [1.0, 0.5]])  # not Rayleigh: the general modal form
+    F = np.ones((n_steps + 1, 2))
+    ref = newmark.integrate(M, C, K, F, n_steps, 1e-3, u0=np.array([1e-3, 0.0]))
+    h = FAST[name](M, C, K, F, n_steps, 1e-3, u0=np.array([1e-3, 0.0]))
+    assert_same(h, ref, SDOF_RTOL, SDOF_A_RTOL)
