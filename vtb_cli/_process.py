@@ -18,10 +18,10 @@ def _one_blas_thread() -> None:
     """One BLAS thread unless the user chose otherwise.
 
     vtb's dense matrices are small (the modal integrator's step map is at most ~1200 x 1200),
-    where BLAS threads cost more than they save, and on a busy machine (a parallel sweep: one
-    process per core) they spin against each other: measured on the 2-core reference machine under load, the paper case's integration took 1.9 s
-    with OpenBLAS's default threads and 12 ms with one (benchmarks/README.md). This only takes
-    effect if numpy has not been imported yet, as when the ``vtb`` command starts.
+    where BLAS threads cost more than they save; on a busy machine (a parallel sweep runs one
+    process per core) they spin against each other. Measured on the 2-core reference machine
+    under load: the paper case's integration took 1.9 s with OpenBLAS's default threads and
+    12 ms with one (benchmarks/README.md). Takes effect only if numpy is not imported yet.
     """
     if "numpy" not in sys.modules:
         for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
