@@ -177,3 +177,33 @@ def test_quasi_static_reference_is_the_influence_line(alpha):
     w = analytic.ss_beam_point_load(L / 2, a, P, L, EI) * (v * r.t <= L)
     # nodal exactness: round-off of a solve with cond(K) ~ 1e7, relative to the maximum
     np.testing.assert_allclose(r.static[:, 0], w, rtol=0, atol=1e-10 * np.abs(w).max())
+
+
+@pytest.mark.parametrize("alpha", [0.05, 0.5, 1.0, 1.5])
+def test_case_file_through_the_cli_matches_fryba(cli, tmp_path, alpha):
+    """Issue 2's acceptance: configs/moving-force-beam.yaml (one axle, uniform beam, no rail or
+    ballast, default dt) run by `vtb run`, its summary.csv maximum within 0.5 % of the series
+    over the same window (passage + one fundamental period, see the module docstring)."""
+    import pandas as pd
+
+    from conftest import CONFIGS
+    from vtb_cli.loader import load_case
+
+    case = load_case(CONFIGS / "moving-force-beam.yaml")
+    seg = case.bridge.segments[0]
+    EI_, m_ = case.bridge.E * seg.inertia, case.bridge.density * seg.area
+    f1 = float(analytic.ss_beam_frequencies(1, L, EI_, m_))
+    v = float(analytic.speed_from_parameter(alpha, f1, L))
+    out = tmp_path / "run"
+    r = cli("run", CONFIGS / "moving-force-beam.yaml", "--out", out,
+            "--set", f"analysis.speed={v!r}", "--set", f"analysis.tail={1 / f1!r}")
+    assert r.exit_code == 0, r.output
+    got = pd.read_csv(out / "summary.csv")["max downward displacement [m]"].iloc[0]
+    P_ = case.vehicle.axles[0].load
+    t_end = float(pd.read_csv(out / "history.csv")["t [s]"].iloc[-1])
+    h = 2e-4
+    t = np.linspace(0.0, t_end, int(np.ceil(t_end / h)) + 1)
+    ref = analytic.fryba_moving_force(t, L / 2, P_, v, L, EI_, m_, n_modes=N_MODES).max()
+    # sampling the series every 2e-4 s misses a peak of period T_1 = 0.156 s by at most
+    # (pi h / T_1)^2 / 2 ~ 1e-5 relative; 0.5 % is issue 2's acceptance tolerance
+    assert got == pytest.approx(ref, rel=5e-3)
