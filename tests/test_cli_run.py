@@ -53,3 +53,19 @@ def test_set_override_changes_the_case(cli, paper_yaml, tmp_path):
     c = load_case(out / "case.yaml")
     assert c.analysis.speed == pytest.approx(80 / 3.6, rel=1e-12)
     assert c.analysis.tail == 0.1
+
+
+def test_wheel_lift_off_is_reported(cli, paper_yaml, tmp_path):
+    """At 300 km/h the paper's 10 mm / 1 m irregularity makes the wheel forces negative (the
+    damper force c_P w' exceeds the static load): the run completes and warns."""
+    from vtb_cli.build import solve
+    from vtb_cli.summary import contact_loss
+
+    case = load_case(paper_yaml, ["analysis.speed_kmh=300"])
+    lift = contact_loss(solve(case))
+    assert lift is not None and lift.force < 0
+    r = cli("run", paper_yaml, "--out", tmp_path / "fast", "--set", "analysis.speed_kmh=300")
+    assert r.exit_code == 0
+    assert "lifts off the rail" in r.output
+    # at 50 km/h every wheel keeps pressing on the rail
+    assert contact_loss(solve(load_case(paper_yaml))) is None

@@ -124,7 +124,10 @@ def test_show_moving_force_beam_against_closed_forms():
     assert d.n_steps == 1580  # ceil((30 m / v + 0.5 s) / 1 ms)
     assert d.crossing_time == pytest.approx(L / V, rel=1e-15)
     assert d.excitation == {} and d.vehicle_frequencies is None
-    assert d.damping["bridge"].a0 == 0 and d.damping["bridge"].a1 == 0  # xi = 0
+    # Rayleigh pair fitted to 1 % at the first two bending frequencies (eq. 13-14 corrected)
+    w1, w2 = 2 * np.pi * f1, 2 * np.pi * d.bending_frequencies[1]
+    assert d.damping["bridge"].a0 == pytest.approx(2 * 0.01 * w1 * w2 / (w1 + w2), rel=1e-6)
+    assert d.damping["bridge"].a1 == pytest.approx(2 * 0.01 / (w1 + w2), rel=1e-6)
     assert d.findings == [] and d.refusal is None
 
 

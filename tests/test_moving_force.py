@@ -179,31 +179,50 @@ def test_quasi_static_reference_is_the_influence_line(alpha):
     np.testing.assert_allclose(r.static[:, 0], w, rtol=0, atol=1e-10 * np.abs(w).max())
 
 
-@pytest.mark.parametrize("alpha", [0.05, 0.5, 1.0, 1.5])
-def test_case_file_through_the_cli_matches_fryba(cli, tmp_path, alpha):
-    """Issue 2's acceptance: configs/moving-force-beam.yaml (one axle, uniform beam, no rail or
-    ballast, default dt) run by `vtb run`, its summary.csv maximum within 0.5 % of the series
-    over the same window (passage + one fundamental period, see the module docstring)."""
+def _cli_crossing(cli, tmp_path, alpha: float, sets: list[str], tail_periods: float | None):
+    """`vtb run configs/moving-force-beam.yaml` at speed parameter alpha: (FE max, series max)."""
     import pandas as pd
-
     from conftest import CONFIGS
+
+    from vtb_cli.build import structure
     from vtb_cli.loader import load_case
 
-    case = load_case(CONFIGS / "moving-force-beam.yaml")
+    case = load_case(CONFIGS / "moving-force-beam.yaml", sets)
     seg = case.bridge.segments[0]
     EI_, m_ = case.bridge.E * seg.inertia, case.bridge.density * seg.area
     f1 = float(analytic.ss_beam_frequencies(1, L, EI_, m_))
     v = float(analytic.speed_from_parameter(alpha, f1, L))
+    args = [*sets, f"analysis.speed={v!r}"]
+    if tail_periods is not None:
+        args.append(f"analysis.tail={tail_periods / f1!r}")
     out = tmp_path / "run"
     r = cli("run", CONFIGS / "moving-force-beam.yaml", "--out", out,
-            "--set", f"analysis.speed={v!r}", "--set", f"analysis.tail={1 / f1!r}")
+            *[a for s in args for a in ("--set", s)])
     assert r.exit_code == 0, r.output
     got = pd.read_csv(out / "summary.csv")["max downward displacement [m]"].iloc[0]
-    P_ = case.vehicle.axles[0].load
     t_end = float(pd.read_csv(out / "history.csv")["t [s]"].iloc[-1])
-    h = 2e-4
+    xi = structure(case).rayleigh["bridge"].ratio if case.bridge.damping_ratio else 0.0
+    h = 2e-4  # misses a peak of period T_1 = 0.156 s by < (pi h / T_1)^2 / 2 ~ 1e-5 relative
     t = np.linspace(0.0, t_end, int(np.ceil(t_end / h)) + 1)
-    ref = analytic.fryba_moving_force(t, L / 2, P_, v, L, EI_, m_, n_modes=N_MODES).max()
-    # sampling the series every 2e-4 s misses a peak of period T_1 = 0.156 s by at most
-    # (pi h / T_1)^2 / 2 ~ 1e-5 relative; 0.5 % is issue 2's acceptance tolerance
+    ref = analytic.fryba_moving_force(t, L / 2, case.vehicle.axles[0].load, v, L, EI_, m_,
+                                      n_modes=N_MODES, xi=xi).max()
+    return got, ref
+
+
+@pytest.mark.parametrize("alpha", ALPHAS)
+def test_example_case_through_the_cli_matches_fryba(cli, tmp_path, alpha):
+    """Issue 2's acceptance, end to end: configs/moving-force-beam.yaml (one axle, uniform
+    beam, no rail or ballast, 1 % damping) run by `vtb run` with the default dt AND the default
+    tail; summary.csv's maximum within 0.5 % of the series over the same window.
+    Measured: worst -0.11 % (alpha = 1.25)."""
+    got, ref = _cli_crossing(cli, tmp_path, alpha, [], None)
+    assert got == pytest.approx(ref, rel=5e-3)
+
+
+@pytest.mark.parametrize("alpha", [0.05, 0.5, 1.0, 1.5])
+def test_undamped_case_through_the_cli_matches_fryba(cli, tmp_path, alpha):
+    """The same undamped, over the passage plus one fundamental period (module docstring:
+    with the default 0.5 s tail the undamped alpha = 1.5 maximum is a beat of modes 1 and 3
+    0.48 s after the exit, 2.2 % high at dt = 1e-3 s: time-step error of the ringing)."""
+    got, ref = _cli_crossing(cli, tmp_path, alpha, ["bridge.damping_ratio=0"], 1.0)
     assert got == pytest.approx(ref, rel=5e-3)

@@ -140,3 +140,25 @@ def test_case_yaml_records_version_time_and_command(tmp_path):
     assert abs((dt.datetime.now(dt.UTC) - when).total_seconds()) < 600
     assert head["command"] == f"vtb run {MF} --out {out} --set analysis.tail=0"
     assert load_case(out / "case.yaml") == load_case(MF, ["analysis.tail=0"])
+
+
+def test_sigterm_during_a_run_leaves_nothing(tmp_path):
+    """`kill` (SIGTERM) of `vtb run` mid-run: exit 130, no results folder, no partial folder."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "res" / "r"
+    cmd = [sys.executable, "-c", "from vtb_cli.cli import main; main()", "run",
+           str(CONFIGS / "paper.yaml"),
+           "--out", str(out), "--set", "analysis.dt=2e-5"]  # ~2e5 steps: long enough to kill
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and not any((tmp_path / "res").glob(".r.partial-*")):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert not out.exists()
+    assert not list((tmp_path / "res").glob(".*partial*")) if (tmp_path / "res").exists() else True

@@ -102,6 +102,11 @@ def test_cli_grid_in_parallel(cli, paper_yaml, tmp_path):
     assert len(df) == 4
     assert list(df.columns[:2]) == ["analysis.speed [km/h]", "ballast.vertical_stiffness [kN/m^2]"]
     assert "4 case(s) run" in r.output
+    # in a grid the reduction is along the first parameter, at fixed values of the second
+    for _, g in df.groupby("ballast.vertical_stiffness [kN/m^2]"):
+        u = g["max downward displacement [m]"]
+        np.testing.assert_allclose(g["reduction [%]"], 100 * (u.max() - u) / u.max(), rtol=1e-6)
+        assert g["reduction [%]"].min() == 0
     r2 = cli("sweep", "--case", paper_yaml, "-p", "analysis.speed_kmh", "-v", "40,60",
              "-p", "ballast.vertical_stiffness_kN_per_m2", "-v", "1e4,6e4", "--jobs", "2",
              "--no-case-plots", "--set", FAST[0], "--out", out)

@@ -86,7 +86,8 @@ def test_time_of_maximum_against_paper(table, paper, k):
 
 
 def test_reduction_trend(table, paper):
-    # the paper's reductions of rows 1-3 (0, 28.5, 47.0 %) are reproduced within 5 points
+    # the paper's reductions of rows 1-3 (0, 28.5, 47.0 %) are reproduced within 5 percentage
+    # points: the tolerance achieved (vtb 0, 27.2, 42.2 %: worst 4.8 points, row 3)
     red = table["reduction [%]"].to_numpy()
     np.testing.assert_allclose(red[:3], paper["reduction_pct"].to_numpy()[:3], atol=5.0)
     # deflection decreases monotonically with ballast stiffness in vtb's reading

@@ -114,7 +114,7 @@ def _guard():
 def run(
     case: CaseArg,
     out: Annotated[Path | None, typer.Option(
-        "--out", "-o", help="Results folder [default: results/<case name>].",
+        "--out", "-o", help="Results folder (default: results/<case name>).",
         show_default=False)] = None,
     set_: SetOpt = None,
     overwrite: Annotated[bool, typer.Option(
@@ -170,10 +170,10 @@ def sweep(
         show_default=False)] = None,
     set_: SetOpt = None,
     out: Annotated[Path | None, typer.Option(
-        "--out", "-o", help="Sweep folder [default: results/<case>-<sweep>].",
+        "--out", "-o", help="Sweep folder (default: results/<case>-<sweep>).",
         show_default=False)] = None,
     jobs: Annotated[int | None, typer.Option(
-        "--jobs", "-j", min=1, help="Parallel cases [default: number of cores].",
+        "--jobs", "-j", min=1, help="Parallel cases (default: the number of cores).",
         show_default=False)] = None,
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", help="Run on a Dask cluster: tcp://HOST:PORT of its scheduler.",
@@ -336,7 +336,16 @@ def schema() -> None:
     typer.echo(json.dumps(case_schema(), indent=2))
 
 
+def _terminated(signum, frame) -> None:
+    """SIGTERM (a batch system stopping the job, `kill`) unwinds like Ctrl-C, so that the
+    temporary result folder is removed and nothing half-written is left."""
+    raise KeyboardInterrupt
+
+
 def main() -> None:
+    import signal
+
+    signal.signal(signal.SIGTERM, _terminated)
     app()
 
 

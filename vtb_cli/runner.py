@@ -16,7 +16,7 @@ from .case import Case
 from .errors import CaseError
 from .loader import load_case
 from .results import write_run
-from .summary import PointSummary
+from .summary import PointSummary, contact_loss
 
 logger = logging.getLogger(__name__)
 
@@ -48,6 +48,12 @@ def execute(case: Case, folder: Path, overwrite: bool = False, plots: bool = Tru
     """Solve a resolved case and write its results folder atomically."""
     with atomic_dir(Path(folder), overwrite) as tmp:
         r = solve(case)
+        lift = contact_loss(r)
+        if lift is not None:
+            logger.warning(
+                "%s: wheel %d (axle %d) lifts off the rail: contact force %.4g N at t = %.3f s; "
+                "the uncoupled model assumes permanent contact, results are not physical",
+                case.name, lift.wheel + 1, lift.axle + 1, lift.force, lift.time)
         return write_run(tmp, case, r, meta=meta, plots=plots)
 
 

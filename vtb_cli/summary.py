@@ -48,3 +48,26 @@ def summarize(r: Response) -> list[PointSummary]:
             dynamic_amplification=float(u[k] / smax) if smax > 0 else float("nan"),
         ))
     return out
+
+
+@dataclass(frozen=True)
+class ContactLoss:
+    """The smallest wheel-rail contact force of a run, where it is negative (a wheel lifts)."""
+
+    force: float  # [N], < 0
+    time: float  # [s]
+    wheel: int  # wheel index (0-based)
+    axle: int  # axle index (0-based)
+
+
+def contact_loss(r: Response) -> ContactLoss | None:
+    """None if every wheel presses on the rail throughout; else the most negative force.
+
+    The uncoupled model prescribes the wheel's motion (it follows the rail), so a negative
+    contact force means the wheel would have lifted off: the results past that are not physical.
+    """
+    F = r.wheel_forces
+    k, j = np.unravel_index(int(np.argmin(F)), F.shape)
+    if F[k, j] >= 0:
+        return None
+    return ContactLoss(float(F[k, j]), float(r.t[k]), int(j), int(r.wheels.axle[j]))

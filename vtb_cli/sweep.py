@@ -102,8 +102,12 @@ def value_label(key: str, value: float) -> str:
 
 
 def case_hash(case: Case) -> str:
-    """Hash of what determines the results: the resolved case without name and description."""
+    """Hash of what determines the results: the resolved case (without name and description)
+    and the vtb version, so that a new solver never reuses an old version's cached cases."""
+    from . import __version__
+
     data = case.model_dump(mode="json", exclude={"name", "description"})
+    data["vtb_version"] = __version__
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -309,10 +313,13 @@ def tabulate(sweep: Sweep, jobs: Sequence[Job], rows: dict[str, dict[str, float]
         rec["case folder"] = str(job.folder(root).relative_to(root))
         recs.append(rec)
     df = pd.DataFrame(recs)
+    # Table 8: "the reductions are obtained comparing the values with the maximum of the column";
+    # in a grid, the column is the first parameter at fixed values of the others
+    others = [column_name(k) for k in sweep.keys[1:]]
     u = df[TABLE_COLUMNS[0]]
-    # Table 8: "the reductions are obtained comparing the values with the maximum of the column"
+    umax = df.groupby(others)[TABLE_COLUMNS[0]].transform("max") if others else u.max()
     df.insert(df.columns.get_loc(TABLE_COLUMNS[1]) + 1, TABLE_COLUMNS[2],
-              100.0 * (u.max() - u) / u.max())
+              100.0 * (umax - u) / umax)
     return df
 
 

@@ -106,9 +106,11 @@ def integrate(
     u0, v0 : ndarray, shape (n,), optional
         Initial state (zero if omitted). a0 follows from the equation of motion.
     check_every, growth_limit
-        Every ``check_every`` steps the state is checked: non-finite values, or a norm grown by
-        more than ``growth_limit`` over the largest load-free static response, raise
-        :class:`IntegrationError` with the step and time.
+        Every ``check_every`` steps the state is checked: non-finite values raise
+        :class:`IntegrationError` with the step and time; so does a max |u| grown by more than
+        ``growth_limit`` over its value at the first check (a crude exponential-growth test that
+        is off when the state is still zero at that check; an unstable scheme then still ends
+        in a non-finite state, caught by the first test).
 
     Returns
     -------

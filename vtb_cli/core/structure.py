@@ -152,9 +152,7 @@ class Structure:
 
 def _assemble(x: np.ndarray, Ke: np.ndarray, n: int, offset: int = 0) -> sp.csr_matrix:
     """Scatter element matrices (n_el, 6, 6) of a line with nodes ``x`` into an n x n matrix."""
-    indptr, indices, slot = _pattern(x.size - 1, n, offset, offset)
-    data = np.bincount(slot, weights=Ke.ravel(), minlength=indices.size)
-    return sp.csr_matrix((data, indices.copy(), indptr.copy()), shape=(n, n))
+    return _cross(x, Ke, n, offset, offset)
 
 
 _PATTERNS: dict[tuple[int, int, int, int], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
@@ -195,6 +193,7 @@ def _coupling(x: np.ndarray, Ke: np.ndarray, n: int, off_a: int, off_b: int) -> 
 
 
 def _cross(x: np.ndarray, Ke: np.ndarray, n: int, off_r: int, off_c: int) -> sp.csr_matrix:
+    """Element blocks with rows on the line at DOF ``off_r`` and columns on the one at ``off_c``."""
     indptr, indices, slot = _pattern(x.size - 1, n, off_r, off_c)
     data = np.bincount(slot, weights=Ke.ravel(), minlength=indices.size)
     return sp.csr_matrix((data, indices.copy(), indptr.copy()), shape=(n, n))
