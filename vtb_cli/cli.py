@@ -196,6 +196,10 @@ def sweep(
     with _guard():
         from .sweep import PRESETS, Sweep, parse_values
 
+        if not case.exists() and case == Path("configs/paper.yaml"):
+            raise CaseError("file does not exist; the default base case is the repository's "
+                            "configs/paper.yaml: run from the vtb folder or pass --case FILE",
+                            file=str(case))
         params, vals = list(param or []), list(values or [])
         if preset is not None:
             if preset not in PRESETS:
