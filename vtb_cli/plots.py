@@ -74,14 +74,19 @@ def maxima(x: np.ndarray, y: np.ndarray, xlabel: str, title: str, log_x: bool = 
     """Max downward displacement against a swept parameter."""
     fig, ax = _figure()
     ax.plot(x, np.asarray(y) * 1e3, "o-", label=series_label)
+    _maxima_axes(ax, xlabel, title, log_x, legend=True)
+    return fig
+
+
+def _maxima_axes(ax, xlabel: str, title: str, log_x: bool, legend: bool) -> None:
     ax.set_xlabel(xlabel)
     ax.set_ylabel("max downward mid-span displacement [mm]")
     ax.set_title(title)
     if log_x:
         ax.set_xscale("log")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(loc="best", fontsize="small")
-    return fig
+    if legend:
+        ax.legend(loc="best", fontsize="small")
 
 
 def save(fig, path) -> None:
@@ -99,12 +104,5 @@ def maxima_grid(jobs, keys, y, xlabel: str, value_label, title: str, log_x: bool
         idx = [i for i, j in enumerate(jobs) if j.values[1] == v2]
         ax.plot([jobs[i].values[0] for i in idx], y[idx] * 1e3, "o-", ms=3,
                 label=value_label(keys[1], v2))
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("max downward mid-span displacement [mm]")
-    ax.set_title(title)
-    if log_x:
-        ax.set_xscale("log")
-    ax.grid(alpha=0.3, which="both")
-    if len(second) <= 12:
-        ax.legend(loc="best", fontsize="small")
+    _maxima_axes(ax, xlabel, title, log_x, legend=len(second) <= 12)
     return fig
