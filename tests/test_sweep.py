@@ -80,7 +80,7 @@ def test_different_sweep_in_same_folder_refused(paper_yaml, tmp_path):
 
     run_sweep(Sweep(paper_yaml, ["analysis.speed_kmh"], [[50.0]], FAST), tmp_path, jobs=1,
               plots=False)
-    with pytest.raises(VtbError, match="different sweep"):
+    with pytest.raises(VtbError, match="different study"):
         run_sweep(Sweep(paper_yaml, ["analysis.speed_kmh"], [[60.0]], FAST), tmp_path, jobs=1,
                   plots=False)
 
@@ -170,3 +170,35 @@ def test_sweep_killed_with_sigkill_resumes(paper_yaml, tmp_path):
     assert f"{13 - len(finished)} case(s) run, {len(finished)} reused" in r.stdout
     assert not list(cases.glob(".*partial*"))
     assert len(pd.read_csv(out / "sweep.csv")) == 13
+
+
+def test_compare_figure6_cases(cli, tmp_path):
+    """`vtb compare` of the paper's four Figure 6 cases: one row each, in the given order, the
+    same maxima as `vtb run` of each file, histories overlaid; a second call reuses all."""
+    from conftest import CONFIGS
+    from vtb_cli.build import solve
+    from vtb_cli.loader import load_case
+
+    files = [CONFIGS / f"{n}.yaml" for n in (
+        "paper", "paper-no-irregularity", "paper-no-ballast", "paper-no-ballast-no-irregularity")]
+    out = tmp_path / "fig6"
+    r = cli("compare", *files, "--out", out, "--no-case-plots", "--jobs", "2")
+    assert r.exit_code == 0, r.output
+    df = pd.read_csv(out / "compare.csv")
+    assert list(df["case"]) == [f.stem for f in files]
+    for f, u in zip(files, df["max downward displacement [m]"], strict=True):
+        assert u == pytest.approx(solve(load_case(f)).u[:, 0].max(), rel=1e-9)
+    assert (out / "histories.png").exists()
+    # ballast reduces the no-ballast maximum by 83 % (the paper: "82 % - 87 %")
+    assert df["reduction [%]"].iloc[0] == pytest.approx(82.9, abs=0.5)
+    r2 = cli("compare", *files, "--out", out, "--no-case-plots")
+    assert "0 case(s) run, 4 reused" in r2.output
+
+
+def test_compare_bad_file_runs_nothing(cli, tmp_path):
+    from conftest import CONFIGS
+
+    out = tmp_path / "c"
+    r = cli("compare", CONFIGS / "paper.yaml", tmp_path / "missing.yaml", "--out", out)
+    assert r.exit_code == 2 and "missing.yaml: file does not exist" in r.output
+    assert not out.exists()

@@ -194,7 +194,7 @@ def sweep(
     ballast.vertical_stiffness_kN_per_m2 --values 1e4,6e4 --jobs 2
     """
     with _guard():
-        from .sweep import PRESETS, Sweep, parse_values
+        from .sweep import PRESETS, Sweep, parse_values, run_sweep
 
         if not case.exists() and case == Path("configs/paper.yaml"):
             raise CaseError("file does not exist; the default base case is the repository's "
@@ -222,16 +222,53 @@ def sweep(
         name = preset or "-".join(k.split(".")[-1] for k in params)
         folder = out or Path("results") / f"{case.stem}-{name}"
         all_jobs = sw.jobs()  # every case validated before anything runs
-        table, all_jobs, n_run = _run_with_progress(sw, folder, jobs, scheduler, overwrite,
-                                                    case_plots, all_jobs)
+        table, all_jobs, n_run = _with_progress(
+            lambda progress: run_sweep(sw, folder, jobs=jobs, scheduler=scheduler,
+                                       overwrite=overwrite, plots=case_plots,
+                                       progress=progress, all_jobs=all_jobs))
         typer.echo(_format_table(table))
         typer.echo(f"{n_run} case(s) run, {len(all_jobs) - n_run} reused; results: {folder}")
 
 
-def _run_with_progress(sw, folder, jobs, scheduler, overwrite, case_plots, all_jobs):
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+@app.command()
+def compare(
+    cases: Annotated[list[Path], typer.Argument(help="Case files to run side by side.",
+                                                show_default=False)],
+    set_: SetOpt = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Comparison folder.")] = Path(
+        "results/compare"),
+    jobs: Annotated[int | None, typer.Option(
+        "--jobs", "-j", min=1, help="Parallel cases (default: the number of cores).",
+        show_default=False)] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Run on a Dask cluster: tcp://HOST:PORT of its scheduler.",
+        show_default=False)] = None,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace the table of a different comparison in the folder.")] = False,
+    case_plots: Annotated[bool, typer.Option(
+        "--case-plots/--no-case-plots", help="Write each case's two plots.")] = True,
+) -> None:
+    """Run several case files and overlay their mid-span histories (compare.csv, histories.png).
 
-    from .sweep import run_sweep
+    Example: vtb compare configs/paper.yaml configs/paper-no-irregularity.yaml
+    configs/paper-no-ballast.yaml configs/paper-no-ballast-no-irregularity.yaml   (Figure 6)
+    """
+    with _guard():
+        from .sweep import compare_jobs, run_compare
+
+        all_jobs = compare_jobs(cases, list(set_ or []))  # all validated before anything runs
+        table, all_jobs, n_run = _with_progress(
+            lambda progress: run_compare(cases, out, list(set_ or []), jobs=jobs,
+                                         scheduler=scheduler, overwrite=overwrite,
+                                         plots=case_plots, progress=progress,
+                                         all_jobs=all_jobs))
+        typer.echo(_format_table(table.drop(columns=["file", "description"])))
+        typer.echo(f"{n_run} case(s) run, {len(all_jobs) - n_run} reused; results: {out}")
+
+
+def _with_progress(work):
+    """Run ``work(progress)`` under a progress bar on stderr."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
     with Progress("[progress.description]{task.description}", BarColumn(),
                   MofNCompleteColumn(), TimeElapsedColumn(), transient=False,
@@ -241,8 +278,7 @@ def _run_with_progress(sw, folder, jobs, scheduler, overwrite, case_plots, all_j
         def progress(done: int, total: int) -> None:
             bar.update(task, completed=done, total=total)
 
-        return run_sweep(sw, folder, jobs=jobs, scheduler=scheduler, overwrite=overwrite,
-                         plots=case_plots, progress=progress, all_jobs=all_jobs)
+        return work(progress)
 
 
 def _stderr_console():

@@ -186,37 +186,37 @@ def _clean_partials(root: Path) -> None:
             shutil.rmtree(p, ignore_errors=True)
 
 
-def run_sweep(sweep: Sweep, root: Path, jobs: int | None = None, scheduler: str | None = None,
-              overwrite: bool = False, plots: bool = True,
-              progress: Callable[[int, int], None] | None = None,
-              all_jobs: list[Job] | None = None) -> tuple[Any, list[Job], int]:
-    """Run every missing case of ``sweep`` into ``root``; write sweep.csv and the plots.
-
-    Returns (table as a pandas DataFrame, jobs, number of cases actually run).
-    """
-    root = Path(root)
-    definition = sweep.definition()
+def _open_folder(root: Path, definition: dict[str, Any], def_name: str,
+                 overwrite: bool) -> None:
+    """Check that ``root`` holds no other study, create it, record the definition."""
     if root.exists() and not root.is_dir():
         raise VtbError(f"{root} exists and is not a folder")
-    def_file = root / "sweep.json"
+    def_file = root / def_name
     if def_file.exists() and not overwrite:
         old = json.loads(def_file.read_text())
         if old != definition:
-            raise VtbError(f"{root} holds a different sweep ({def_file}); use --overwrite to "
+            raise VtbError(f"{root} holds a different study ({def_file}); use --overwrite to "
                            f"replace its table, or --out to choose another folder")
-    all_jobs = sweep.jobs() if all_jobs is None else all_jobs
     root.mkdir(parents=True, exist_ok=True)
     (root / "cases").mkdir(exist_ok=True)
     _clean_partials(root)
     write_text(def_file, json.dumps(definition, indent=2) + "\n")
 
+
+def run_jobs(all_jobs: Sequence[Job], root: Path, jobs: int | None = None,
+             scheduler: str | None = None, plots: bool = True,
+             progress: Callable[[int, int], None] | None = None,
+             ) -> tuple[dict[str, dict[str, float]], int]:
+    """Run the jobs whose results are missing under ``root``; (summary rows by digest, n run)."""
     rows: dict[str, dict[str, float]] = {}
-    todo = []
+    todo: list[Job] = []
+    queued: set[str] = set()
     for job in all_jobs:
         cached = _cached_row(job.folder(root))
         if cached is not None:
             rows[job.digest] = cached
-        elif job.digest not in {j.digest for j in todo}:
+        elif job.digest not in queued:
+            queued.add(job.digest)
             todo.append(job)
     done = len(all_jobs) - len(todo)
     if progress:
@@ -231,16 +231,79 @@ def run_sweep(sweep: Sweep, root: Path, jobs: int | None = None, scheduler: str 
                 try:
                     rows[job.digest] = fut.result()
                 except VtbError:
-                    cached = _cached_row(job.folder(root))  # another sweep wrote it meanwhile
+                    cached = _cached_row(job.folder(root))  # another study wrote it meanwhile
                     if cached is None:
                         raise
                     rows[job.digest] = cached
                 done += 1
                 if progress:
                     progress(done, len(all_jobs))
+    return rows, len(todo)
+
+
+def run_sweep(sweep: Sweep, root: Path, jobs: int | None = None, scheduler: str | None = None,
+              overwrite: bool = False, plots: bool = True,
+              progress: Callable[[int, int], None] | None = None,
+              all_jobs: list[Job] | None = None) -> tuple[Any, list[Job], int]:
+    """Run every missing case of ``sweep`` into ``root``; write sweep.csv and the plots.
+
+    Returns (table as a pandas DataFrame, jobs, number of cases actually run).
+    """
+    root = Path(root)
+    definition = sweep.definition()
+    all_jobs = sweep.jobs() if all_jobs is None else all_jobs
+    _open_folder(root, definition, "sweep.json", overwrite)
+    rows, n_run = run_jobs(all_jobs, root, jobs, scheduler, plots, progress)
     table = tabulate(sweep, all_jobs, rows, root)
     write_outputs(sweep, all_jobs, table, root)
-    return table, all_jobs, len(todo)
+    return table, all_jobs, n_run
+
+
+def compare_jobs(paths: Sequence[Path], overrides: Sequence[str] = ()) -> list[Job]:
+    """One job per case file (each validated and checked before anything runs)."""
+    out = []
+    for p in paths:
+        case = prepare(Path(p), list(overrides))
+        out.append(Job((), case, case_hash(case), case.name or Path(p).stem))
+    return out
+
+
+def run_compare(paths: Sequence[Path], root: Path, overrides: Sequence[str] = (),
+                jobs: int | None = None, scheduler: str | None = None,
+                overwrite: bool = False, plots: bool = True,
+                progress: Callable[[int, int], None] | None = None,
+                all_jobs: list[Job] | None = None) -> tuple[Any, list[Job], int]:
+    """Run several case files side by side (e.g. the paper's Figure 6): compare.csv and
+    histories.png in ``root``, each case in ``root/cases`` as ``vtb run`` writes it."""
+    import pandas as pd
+
+    from . import plots as P
+
+    root = Path(root)
+    all_jobs = compare_jobs(paths, overrides) if all_jobs is None else all_jobs
+    definition = {"cases": [str(p) for p in paths], "overrides": list(overrides)}
+    _open_folder(root, definition, "compare.json", overwrite)
+    rows, n_run = run_jobs(all_jobs, root, jobs, scheduler, plots, progress)
+    recs = []
+    for p, job in zip(paths, all_jobs, strict=True):
+        r = rows[job.digest]
+        recs.append({"case": job.label, "file": str(p), "description": job.case.description,
+                     TABLE_COLUMNS[0]: r["max_displacement"], TABLE_COLUMNS[1]: r["time_of_max"],
+                     TABLE_COLUMNS[3]: r["max_abs_acceleration"],
+                     TABLE_COLUMNS[4]: r["dynamic_amplification"],
+                     "case folder": str(job.folder(root).relative_to(root))})
+    table = pd.DataFrame(recs)
+    u = table[TABLE_COLUMNS[0]]
+    table.insert(table.columns.get_loc(TABLE_COLUMNS[1]) + 1, TABLE_COLUMNS[2],
+                 100.0 * (u.max() - u) / u.max())
+    tmp = root / f".compare.csv{PARTIAL}"
+    table.to_csv(tmp, index=False, float_format="%.10g")
+    tmp.replace(root / "compare.csv")
+    curves = [(job.label, *_midspan_history(job.folder(root))) for job in all_jobs]
+    P.save(P.overlay(curves, f"comparison of {len(all_jobs)} cases"),
+           _tmp_png(root, "histories.png"))
+    _tmp_png(root, "histories.png").replace(root / "histories.png")
+    return table, all_jobs, n_run
 
 
 class _Serial:
