@@ -5,5 +5,6 @@ test:
 	python -m pytest -q
 lint:
 	ruff check vtb_cli tests benchmarks
+	mypy vtb_cli
 bench:
 	python benchmarks/run_all.py

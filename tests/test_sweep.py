@@ -176,6 +176,7 @@ def test_compare_figure6_cases(cli, tmp_path):
     """`vtb compare` of the paper's four Figure 6 cases: one row each, in the given order, the
     same maxima as `vtb run` of each file, histories overlaid; a second call reuses all."""
     from conftest import CONFIGS
+
     from vtb_cli.build import solve
     from vtb_cli.loader import load_case
 

@@ -84,7 +84,7 @@ def render() -> str:
         for name, f in model.model_fields.items():
             extra = f.json_schema_extra or {}
             unit = extra.get("unit", "")  # type: ignore[union-attr]
-            sfx = extra.get("unit_suffixes", [])  # type: ignore[union-attr]
+            sfx = [str(x) for x in extra.get("unit_suffixes", [])]  # type: ignore[union-attr]
             unit_txt = f"{unit}" + (f" (`_{'`, `_'.join(sfx)}`)" if sfx else "") if unit else "—"
             desc = (f.description or "").replace(f" [{unit}]", "") if unit else (
                 f.description or "")

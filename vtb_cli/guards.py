@@ -249,7 +249,7 @@ def _stability(case: Case, structure: Structure) -> list[Finding]:
     if case.vehicle.model == "nine_dof":
         from .build import vehicle
 
-        found.append(("the vehicle", float(max(vehicle(case).eigenfrequencies()))))
+        found.append(("the vehicle", float(max(_nine_dof(vehicle(case)).eigenfrequencies()))))
     out = []
     for what, f in found:
         dt_crit = omega_crit / (2 * math.pi * f)
@@ -260,3 +260,11 @@ def _stability(case: Case, structure: Structure) -> list[Finding]:
                 f"{dt:g} s; the integration will likely diverge (beta >= gamma/2, e.g. 0.25 "
                 f"with gamma 0.5, is unconditionally stable)")))
     return out
+
+
+def _nine_dof(v):
+    """The case's vehicle as the 9-DOF model (the caller checked ``vehicle.model``)."""
+    from .core.vehicle import NineDofVehicle
+
+    assert isinstance(v, NineDofVehicle)
+    return v

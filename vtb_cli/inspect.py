@@ -103,7 +103,7 @@ def derive(case: Case) -> Derived:
     }
     veh_f = None
     if case.vehicle.model == "nine_dof":
-        veh_f = [float(x) for x in vehicle(case).eigenfrequencies()]
+        veh_f = [float(x) for x in _nine_dof(vehicle(case)).eigenfrequencies()]
     findings: list[guards.Finding] = []
     refusal = None
     try:
@@ -131,3 +131,11 @@ def derive(case: Case) -> Derived:
         findings=findings,
         refusal=refusal,
     )
+
+
+def _nine_dof(v):
+    """The case's vehicle as the 9-DOF model (the caller checked ``vehicle.model``)."""
+    from .core.vehicle import NineDofVehicle
+
+    assert isinstance(v, NineDofVehicle)
+    return v

@@ -21,11 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
+#: a per-element value: one number for all elements, or an array of shape (n_el,)
+PerElement = np.ndarray | float
+
 AXIAL = np.array([0, 3])
 BENDING = np.array([1, 2, 4, 5])
 
 
-def hermite(s: np.ndarray, L: np.ndarray) -> np.ndarray:
+def hermite(s: np.ndarray, L: PerElement) -> np.ndarray:
     """Cubic Hermite shape functions for (v1, theta1, v2, theta2).
 
     Parameters
@@ -48,11 +51,11 @@ def hermite(s: np.ndarray, L: np.ndarray) -> np.ndarray:
     )
 
 
-def _broadcast(*args: np.ndarray) -> list[np.ndarray]:
+def _broadcast(*args: PerElement) -> list[np.ndarray]:
     return [np.asarray(a, dtype=float) for a in np.broadcast_arrays(*args)]
 
 
-def stiffness(EA: np.ndarray, EI: np.ndarray, L: np.ndarray) -> np.ndarray:
+def stiffness(EA: PerElement, EI: PerElement, L: PerElement) -> np.ndarray:
     """Element stiffness matrices (paper eq. 22, corrected sign of the axial coupling).
 
     Returns ndarray, shape (n_el, 6, 6) [N/m, N, N m].
@@ -70,7 +73,7 @@ def stiffness(EA: np.ndarray, EI: np.ndarray, L: np.ndarray) -> np.ndarray:
     return K
 
 
-def nn_integral(L: np.ndarray, axial: np.ndarray, vertical: np.ndarray) -> np.ndarray:
+def nn_integral(L: PerElement, axial: PerElement, vertical: PerElement) -> np.ndarray:
     """``axial * int N_u^T N_u dx + vertical * int N_v^T N_v dx`` over the element (eq. 21).
 
     With ``axial = vertical = m`` this is the consistent mass matrix; with the foundation
