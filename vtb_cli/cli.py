@@ -30,6 +30,14 @@ logger = logging.getLogger("vtb_cli")
 _state = {"debug": False}
 
 CaseArg = Annotated[Path, typer.Argument(help="Case file (YAML).", show_default=False)]
+JobsOpt = Annotated[int | None, typer.Option(
+    "--jobs", "-j", min=1, help="Parallel cases (default: the number of cores).",
+    show_default=False)]
+SchedulerOpt = Annotated[str | None, typer.Option(
+    "--scheduler", help="Run on a Dask cluster: tcp://HOST:PORT of its scheduler.",
+    show_default=False)]
+CasePlotsOpt = Annotated[bool, typer.Option(
+    "--case-plots/--no-case-plots", help="Write each case's two plots.")]
 SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="Override a case key: --set analysis.speed_kmh=80 (repeatable).",
@@ -172,16 +180,11 @@ def sweep(
     out: Annotated[Path | None, typer.Option(
         "--out", "-o", help="Sweep folder (default: results/<case>-<sweep>).",
         show_default=False)] = None,
-    jobs: Annotated[int | None, typer.Option(
-        "--jobs", "-j", min=1, help="Parallel cases (default: the number of cores).",
-        show_default=False)] = None,
-    scheduler: Annotated[str | None, typer.Option(
-        "--scheduler", help="Run on a Dask cluster: tcp://HOST:PORT of its scheduler.",
-        show_default=False)] = None,
+    jobs: JobsOpt = None,
+    scheduler: SchedulerOpt = None,
     overwrite: Annotated[bool, typer.Option(
         "--overwrite", help="Replace the table of a different sweep in the folder.")] = False,
-    case_plots: Annotated[bool, typer.Option(
-        "--case-plots/--no-case-plots", help="Write each case's two plots.")] = True,
+    case_plots: CasePlotsOpt = True,
 ) -> None:
     """Run a family of cases in parallel; write sweep.csv, histories.png and maxima.png.
 
@@ -237,16 +240,11 @@ def compare(
     set_: SetOpt = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Comparison folder.")] = Path(
         "results/compare"),
-    jobs: Annotated[int | None, typer.Option(
-        "--jobs", "-j", min=1, help="Parallel cases (default: the number of cores).",
-        show_default=False)] = None,
-    scheduler: Annotated[str | None, typer.Option(
-        "--scheduler", help="Run on a Dask cluster: tcp://HOST:PORT of its scheduler.",
-        show_default=False)] = None,
+    jobs: JobsOpt = None,
+    scheduler: SchedulerOpt = None,
     overwrite: Annotated[bool, typer.Option(
         "--overwrite", help="Replace the table of a different comparison in the folder.")] = False,
-    case_plots: Annotated[bool, typer.Option(
-        "--case-plots/--no-case-plots", help="Write each case's two plots.")] = True,
+    case_plots: CasePlotsOpt = True,
 ) -> None:
     """Run several case files and overlay their mid-span histories (compare.csv, histories.png).
 
